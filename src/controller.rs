@@ -1,0 +1,177 @@
+//! The hybrid controller (Figure 2): action selection switching between attraction to the
+//! target and limit-cycle avoidance tracked by sliding mode. One allocation-free call a step.
+
+use crate::action_selection::{ObstacleSet, SelectionRule};
+use crate::attraction::AttractionController;
+use crate::config::{Config, SlidingModeConfig};
+use crate::limit_cycle::{Direction, LimitCycle, choose_direction};
+use crate::math::{Pose, Real, Vec2};
+use crate::robot::WheelSpeeds;
+use crate::sliding_mode::{TrackingError, sliding_mode_law};
+use serde::{Deserialize, Serialize};
+
+/// Which controller drives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum ControllerKind {
+    /// Fuzzy attraction plus limit-cycle avoidance (the paper).
+    #[default]
+    Hybrid,
+    /// The attraction controller alone, blind to obstacles (the ablation).
+    Fuzzy,
+}
+
+/// The behaviour active in one step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Attraction to the target (§4.1).
+    Attraction,
+    /// Obstacle avoidance on a limit cycle (§4.2).
+    Avoidance,
+}
+
+impl Mode {
+    /// `"attraction"` or `"avoidance"`.
+    pub fn label(self) -> &'static str {
+        match self {
+            Mode::Attraction => "attraction",
+            Mode::Avoidance => "avoidance",
+        }
+    }
+}
+
+/// What one control step commanded and why.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlOutput {
+    /// Saturated wheel commands.
+    pub wheels: WheelSpeeds,
+    /// The active behaviour.
+    pub mode: Mode,
+    /// The obstacle being avoided.
+    pub obstacle: Option<usize>,
+    /// The latched direction on its limit cycle.
+    pub direction: Option<Direction>,
+    /// Tracking error to the virtual target, eq. (13), during avoidance.
+    pub tracking: Option<TrackingError>,
+}
+
+/// The avoidance of one obstacle: its limit cycle with the latched direction and the virtual
+/// target moving on it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Avoidance {
+    /// Obstacle index.
+    pub obstacle: usize,
+    /// The limit cycle being tracked.
+    pub cycle: LimitCycle,
+    /// Virtual target pr (§4.2.2).
+    pub virtual_target: Vec2,
+}
+
+/// The hybrid controller with its small state (active avoidance).
+#[derive(Debug, Clone)]
+pub struct HybridController {
+    attraction: AttractionController,
+    kind: ControllerKind,
+    rule: SelectionRule,
+    gains: SlidingModeConfig,
+    cruise_speed: Real,
+    omega0: Option<Real>,
+    wheel_base: Real,
+    wheel_speed_max: Real,
+    avoidance: Option<Avoidance>,
+}
+
+impl HybridController {
+    /// Builds the controller from a validated configuration.
+    pub fn new(config: &Config, kind: ControllerKind) -> Self {
+        Self {
+            attraction: AttractionController::new(config),
+            kind,
+            rule: config.selection.rule,
+            gains: config.sliding_mode.clone(),
+            cruise_speed: config.limit_cycle.cruise_speed,
+            omega0: config.limit_cycle.omega0,
+            wheel_base: config.robot.wheel_base,
+            wheel_speed_max: config.robot.wheel_speed_max,
+            avoidance: None,
+        }
+    }
+
+    /// The attraction controller.
+    pub fn attraction(&self) -> &AttractionController {
+        &self.attraction
+    }
+
+    /// The active avoidance, if any.
+    pub fn avoidance(&self) -> Option<&Avoidance> {
+        self.avoidance.as_ref()
+    }
+
+    /// Forgets the active avoidance (a new episode).
+    pub fn reset(&mut self) {
+        self.avoidance = None;
+    }
+
+    /// The limit cycle around `obstacles[index]` with the direction of eq. (8)–(9).
+    pub fn limit_cycle_for(&self, obstacles: &ObstacleSet, index: usize, robot: Vec2, target: Vec2) -> LimitCycle {
+        let centre = obstacles.obstacles()[index].centre();
+        let radius = obstacles.convergence_radius(index);
+        LimitCycle {
+            centre,
+            radius,
+            direction: choose_direction(robot, centre, target),
+            omega0: self.omega0.unwrap_or(self.cruise_speed / radius),
+            speed_cap: self.cruise_speed,
+        }
+    }
+
+    /// Starts tracking `cycle` with the virtual target at `virtual_target`.
+    pub fn start_avoidance(&mut self, obstacle: usize, cycle: LimitCycle, virtual_target: Vec2) {
+        self.avoidance = Some(Avoidance { obstacle, cycle, virtual_target });
+    }
+
+    /// One control step: robot at `pose`, heading for `target` among `obstacles`; `dt` is
+    /// the time until the next step (the virtual target advances by it).
+    pub fn step(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) -> ControlOutput {
+        if self.kind == ControllerKind::Hybrid {
+            self.update_selection(pose.position(), target, obstacles);
+        }
+        match self.avoidance.as_mut() {
+            None => ControlOutput {
+                wheels: self.attraction.command(pose, target),
+                mode: Mode::Attraction,
+                obstacle: None,
+                direction: None,
+                tracking: None,
+            },
+            Some(active) => {
+                let reference = active.cycle.reference(active.virtual_target);
+                let error = TrackingError::new(pose, active.virtual_target, reference.heading);
+                let scale = if self.gains.dimensionless_surface { active.cycle.surface_scale() } else { 1.0 };
+                let (v, w) = sliding_mode_law(error, &reference, &self.gains, scale);
+                active.virtual_target = active.cycle.advance(active.virtual_target, dt);
+                ControlOutput {
+                    wheels: WheelSpeeds::from_unicycle(v, w, self.wheel_base).saturate(self.wheel_speed_max),
+                    mode: Mode::Avoidance,
+                    obstacle: Some(active.obstacle),
+                    direction: Some(active.cycle.direction),
+                    tracking: Some(error),
+                }
+            }
+        }
+    }
+
+    /// Action selection (§3.2): keep, switch or end the avoidance.
+    fn update_selection(&mut self, robot: Vec2, target: Vec2, obstacles: &ObstacleSet) {
+        match obstacles.select(self.rule, robot, target) {
+            None => self.avoidance = None,
+            Some(chosen) => {
+                if self.avoidance.is_some_and(|a| a.obstacle == chosen.index) {
+                    return;
+                }
+                let cycle = self.limit_cycle_for(obstacles, chosen.index, robot, target);
+                self.start_avoidance(chosen.index, cycle, robot);
+            }
+        }
+    }
+}

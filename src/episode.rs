@@ -1,0 +1,215 @@
+//! The closed loop (Figure 2) and its outcome (SPEC §7). Outcomes are values, not errors.
+
+use crate::action_selection::{ObstacleSet, SelectionRule};
+use crate::certificate::{Certificate, CertificateReport, Verdict};
+use crate::config::Config;
+use crate::controller::{ControlOutput, ControllerKind, HybridController, Mode};
+use crate::map::Map;
+use crate::math::{Pose, Real};
+use crate::plant::{KinematicPlant, Plant, RapierPlant};
+use serde::Serialize;
+use std::time::Instant;
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Outcome {
+    /// d ≤ goal tolerance.
+    Reached,
+    /// The certificate found a contact (and the run stopped there).
+    Collision,
+    /// The time limit passed.
+    Timeout,
+    /// The best distance improved by less than `stuck_progress` over `stuck_window`.
+    Stuck,
+}
+
+impl Outcome {
+    /// `"reached"`, `"collision"`, `"timeout"` or `"stuck"`.
+    pub fn label(self) -> &'static str {
+        match self {
+            Outcome::Reached => "reached",
+            Outcome::Collision => "collision",
+            Outcome::Timeout => "timeout",
+            Outcome::Stuck => "stuck",
+        }
+    }
+}
+
+/// One step of a run, as handed to an observer (e.g. a trace writer).
+#[derive(Debug, Clone, Copy)]
+pub struct StepRecord {
+    /// Time at the start of the step [s].
+    pub time: Real,
+    /// Pose the controller saw.
+    pub pose: Pose,
+    /// What the controller did.
+    pub control: ControlOutput,
+    /// Minimum clearance over the step's motion (exact where it could matter) [m].
+    pub clearance: Real,
+}
+
+/// Metrics of one episode (SPEC §7).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EpisodeResult {
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Simulated time [s].
+    pub sim_time_s: Real,
+    /// Control steps.
+    pub steps: usize,
+    /// Path length of the robot centre [m].
+    pub path_length_m: Real,
+    /// Final distance to the target [m].
+    pub final_distance_m: Real,
+    /// Avoidance activations (attraction → avoidance, or a new obstacle).
+    pub avoidance_activations: usize,
+    /// Changes of mode.
+    pub mode_switches: usize,
+    /// Largest |wheel acceleration| of the commands [m/s²].
+    pub max_wheel_accel: Real,
+    /// Largest tracking error ‖(xe, ye)‖ during avoidance [m].
+    pub max_tracking_error_m: Real,
+    /// Mean wall-clock time of one controller step [ns] (not deterministic).
+    pub controller_step_ns: Real,
+    /// The clearance certificate.
+    pub certificate: CertificateReport,
+}
+
+impl EpisodeResult {
+    /// The certificate's verdict.
+    pub fn verdict(&self) -> Verdict {
+        self.certificate.verdict
+    }
+}
+
+/// Which plant carries the robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PlantKind {
+    /// rapier2d dynamic body (SPEC §6).
+    #[default]
+    Rapier,
+    /// Exact kinematics of eq. (1), obstacles not physical.
+    Kinematic,
+}
+
+/// Everything one run needs besides the map: the config and the choices a CLI user makes.
+#[derive(Debug, Clone)]
+pub struct RunSettings {
+    /// The validated configuration.
+    pub config: Config,
+    /// Hybrid or fuzzy-only.
+    pub controller: ControllerKind,
+    /// Plant.
+    pub plant: PlantKind,
+}
+
+impl RunSettings {
+    /// Settings from a config with the selection rule overridden when `rule` is given.
+    pub fn new(mut config: Config, rule: Option<SelectionRule>, controller: ControllerKind) -> Self {
+        if let Some(rule) = rule {
+            config.selection.rule = rule;
+        }
+        Self { config, controller, plant: PlantKind::Rapier }
+    }
+}
+
+/// Runs `map` to its end and returns the metrics; `observe` sees every step.
+pub fn run_map(map: &Map, settings: &RunSettings, observe: impl FnMut(&StepRecord)) -> EpisodeResult {
+    let c = &settings.config;
+    match settings.plant {
+        PlantKind::Rapier => {
+            let mut plant = RapierPlant::new(c, map.start, &map.obstacles);
+            run_loop(&mut plant, map, settings, observe)
+        }
+        PlantKind::Kinematic => {
+            let mut plant = KinematicPlant::new(map.start, c.robot.wheel_base, c.plant.time_step);
+            run_loop(&mut plant, map, settings, observe)
+        }
+    }
+}
+
+/// The closed loop on any plant: select, control, step, certify, until an outcome.
+pub fn run_loop<P: Plant>(plant: &mut P, map: &Map, settings: &RunSettings, mut observe: impl FnMut(&StepRecord)) -> EpisodeResult {
+    let c = &settings.config;
+    let rr = c.robot.body_radius;
+    let obstacles = ObstacleSet::new(&map.obstacles, rr, c.selection.safety_margin, c.selection.detection_margin);
+    let mut controller = HybridController::new(c, settings.controller);
+    let mut certificate = Certificate::new(&map.obstacles, rr, c.selection.safety_margin, map.start.position());
+    let target = map.target.to_vec();
+    let dt = plant.time_step();
+    let max_steps = (c.episode.time_limit / dt).ceil() as usize;
+    let stuck_steps = ((c.episode.stuck_window / dt).round() as usize).max(1);
+
+    let mut pose = plant.pose();
+    let mut best = (pose.position() - target).norm();
+    let mut best_at_checkpoint = best;
+    let mut path_length = 0.0;
+    let (mut activations, mut switches) = (0, 0);
+    let mut last: Option<ControlOutput> = None;
+    let mut max_accel: Real = 0.0;
+    let mut max_tracking: Real = 0.0;
+    let mut controller_ns = 0u128;
+    let mut steps = 0;
+    let outcome = loop {
+        let distance = (pose.position() - target).norm();
+        best = best.min(distance);
+        if distance <= c.episode.goal_tolerance {
+            break Outcome::Reached;
+        }
+        if certificate.report().verdict == Verdict::Collision && c.episode.stop_on_collision {
+            break Outcome::Collision;
+        }
+        if steps >= max_steps {
+            break Outcome::Timeout;
+        }
+        if steps > 0 && steps % stuck_steps == 0 {
+            if best_at_checkpoint - best < c.episode.stuck_progress {
+                break Outcome::Stuck;
+            }
+            best_at_checkpoint = best;
+        }
+        let started = Instant::now();
+        let control = controller.step(pose, target, &obstacles, dt);
+        controller_ns += started.elapsed().as_nanos();
+        if let Some(prev) = last {
+            if prev.mode != control.mode {
+                switches += 1;
+            }
+            let accel = (control.wheels.right - prev.wheels.right).abs().max((control.wheels.left - prev.wheels.left).abs()) / dt;
+            max_accel = max_accel.max(accel);
+        }
+        if control.mode == Mode::Avoidance && last.is_none_or(|p| p.obstacle != control.obstacle) {
+            activations += 1;
+        }
+        if let Some(e) = control.tracking {
+            max_tracking = max_tracking.max(e.distance());
+        }
+        plant.step(control.wheels);
+        steps += 1;
+        let time = steps as Real * dt;
+        let next = plant.pose();
+        path_length += (next.position() - pose.position()).norm();
+        let clearance = certificate.observe(time, next.position());
+        if plant.in_contact() {
+            certificate.note_plant_contact(time, next.position());
+        }
+        observe(&StepRecord { time: time - dt, pose, control, clearance });
+        last = Some(control);
+        pose = next;
+    };
+    let final_distance = (pose.position() - target).norm();
+    EpisodeResult {
+        outcome,
+        sim_time_s: steps as Real * dt,
+        steps,
+        path_length_m: path_length,
+        final_distance_m: final_distance,
+        avoidance_activations: activations,
+        mode_switches: switches,
+        max_wheel_accel: max_accel,
+        max_tracking_error_m: max_tracking,
+        controller_step_ns: if steps > 0 { controller_ns as Real / steps as Real } else { 0.0 },
+        certificate: *certificate.report(),
+    }
+}

@@ -1,0 +1,145 @@
+//! Typed errors for input the library cannot use. Outcomes of runs are values, not errors.
+
+use crate::math::Real;
+use thiserror::Error;
+
+/// A configuration value the controller cannot use.
+#[derive(Debug, Error, PartialEq)]
+pub enum ConfigError {
+    /// A value that must be a finite positive number.
+    #[error("{field} must be finite and > 0 (got {value})")]
+    NotPositive {
+        /// Dotted field path.
+        field: &'static str,
+        /// The rejected value.
+        value: Real,
+    },
+    /// A value that must be finite.
+    #[error("{field} must be finite (got {value})")]
+    NotFinite {
+        /// Dotted field path.
+        field: &'static str,
+        /// The rejected value.
+        value: Real,
+    },
+    /// Membership centres that do not span a domain.
+    #[error("{field} must be strictly increasing (the domain is empty or inverted)")]
+    EmptyDomain {
+        /// Dotted field path.
+        field: &'static str,
+    },
+    /// Values that are fine alone but not together.
+    #[error("{0}")]
+    Inconsistent(&'static str),
+}
+
+/// A map that is well-formed RON but impossible.
+#[derive(Debug, Error, PartialEq)]
+pub enum MapError {
+    /// The robot's body at the start overlaps an obstacle.
+    #[error("the robot's body at the start ({x}, {y}) overlaps obstacle {index} (centre ({ox}, {oy}), radius {radius})")]
+    StartInsideObstacle {
+        /// Start x.
+        x: Real,
+        /// Start y.
+        y: Real,
+        /// Obstacle index in `obstacles` (0-based).
+        index: usize,
+        /// Obstacle centre x.
+        ox: Real,
+        /// Obstacle centre y.
+        oy: Real,
+        /// Obstacle radius.
+        radius: Real,
+    },
+    /// The target point lies inside an obstacle.
+    #[error("the target ({x}, {y}) lies inside obstacle {index} (centre ({ox}, {oy}), radius {radius})")]
+    TargetInsideObstacle {
+        /// Target x.
+        x: Real,
+        /// Target y.
+        y: Real,
+        /// Obstacle index in `obstacles` (0-based).
+        index: usize,
+        /// Obstacle centre x.
+        ox: Real,
+        /// Obstacle centre y.
+        oy: Real,
+        /// Obstacle radius.
+        radius: Real,
+    },
+    /// More obstacles than the tool accepts.
+    #[error("{count} obstacles: at most {max} are accepted")]
+    TooManyObstacles {
+        /// Obstacles in the file.
+        count: usize,
+        /// The limit.
+        max: usize,
+    },
+}
+
+/// Why a map or config file could not be loaded. Every variant names the file.
+#[derive(Debug, Error)]
+pub enum LoadError {
+    /// The file could not be read.
+    #[error("{path}: cannot read: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// RON syntax, a missing or unknown field, a wrong type or an out-of-range number.
+    #[error("{origin}:{line}:{column}: {message}")]
+    Syntax {
+        /// The file.
+        origin: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What is wrong there.
+        message: String,
+    },
+    /// A config that parsed but is invalid.
+    #[error("{origin}: invalid config: {source}")]
+    Config {
+        /// The file.
+        origin: String,
+        /// The invalid value.
+        source: ConfigError,
+    },
+    /// A map that parsed but is impossible.
+    #[error("{origin}: invalid map: {source}")]
+    Map {
+        /// The file.
+        origin: String,
+        /// The impossible arrangement.
+        source: MapError,
+    },
+}
+
+/// Reads a file as UTF-8 text; binary content is a [`LoadError::Syntax`] at the first bad byte.
+pub fn read_text(path: &std::path::Path) -> Result<String, LoadError> {
+    let origin = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|source| LoadError::Io { path: origin.clone(), source })?;
+    String::from_utf8(bytes).map_err(|e| {
+        let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = valid.iter().filter(|&&b| b == b'\n').count() + 1;
+        let column = valid.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
+        LoadError::Syntax { origin, line, column, message: "not UTF-8 text (is this a binary file?)".into() }
+    })
+}
+
+/// Deserialises RON, turning ron's spanned error into a [`LoadError::Syntax`].
+pub fn parse_ron<T: serde::de::DeserializeOwned>(text: &str, origin: &str) -> Result<T, LoadError> {
+    let options = ron::Options::default()
+        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+        .with_recursion_limit(64);
+    options.from_str(text).map_err(|e| LoadError::Syntax {
+        origin: origin.to_owned(),
+        line: e.span.start.line,
+        column: e.span.start.col,
+        message: e.code.to_string(),
+    })
+}

@@ -1,0 +1,120 @@
+//! Zero-order Sugeno inference, eq. (5)–(6), over the 5×7 rule base.
+
+use super::membership::{even_spacing, memberships};
+use super::rules::{ANGLE_SETS, DISTANCE_SETS, RuleTable};
+use crate::config::{FuzzyConfig, TNorm};
+use crate::math::Real;
+use crate::robot::WheelSpeeds;
+
+/// The precomputed fuzzy controller: memberships, consequent values in m/s, t-norm.
+#[derive(Debug, Clone)]
+pub struct SugenoInference {
+    d_centres: [Real; DISTANCE_SETS],
+    d_sigma: Real,
+    d_spacing: Option<Real>,
+    phi_centres: [Real; ANGLE_SETS],
+    phi_sigma: Real,
+    phi_spacing: Option<Real>,
+    /// y_ij of Table 1 in m/s.
+    right: [[Real; ANGLE_SETS]; DISTANCE_SETS],
+    /// z_ij of Table 2 in m/s.
+    left: [[Real; ANGLE_SETS]; DISTANCE_SETS],
+    t_norm: TNorm,
+}
+
+fn table_values(table: &RuleTable, levels: &[Real; 5], scale: Real) -> [[Real; ANGLE_SETS]; DISTANCE_SETS] {
+    table.map(|row| row.map(|level| levels[level.index()] * scale))
+}
+
+impl SugenoInference {
+    /// Builds the inference from the configuration; `nav_speed` scales the consequents [m/s].
+    pub fn new(config: &FuzzyConfig, nav_speed: Real) -> Self {
+        Self {
+            d_centres: config.distance_centres,
+            d_sigma: config.distance_sigma,
+            d_spacing: even_spacing(&config.distance_centres),
+            phi_centres: config.angle_centres,
+            phi_sigma: config.angle_sigma,
+            phi_spacing: even_spacing(&config.angle_centres),
+            right: table_values(&config.right_table, &config.levels, nav_speed),
+            left: table_values(&config.left_table, &config.levels, nav_speed),
+            t_norm: config.t_norm,
+        }
+    }
+
+    /// Whether the two-`exp` recurrence and the bilinear form are used (product t-norm and
+    /// evenly spaced sets); otherwise every strength is evaluated directly.
+    pub fn uses_fast_path(&self) -> bool {
+        self.t_norm == TNorm::Product && self.d_spacing.is_some() && self.phi_spacing.is_some()
+    }
+
+    /// (VR, VL) for inputs `d` [m] and `phi` [rad], already clamped to their domains.
+    ///
+    /// eq. (5)–(6): VR = Σ wᵢⱼ yᵢⱼ / Σ wᵢⱼ, VL = Σ wᵢⱼ zᵢⱼ / Σ wᵢⱼ. With the product t-norm
+    /// wᵢⱼ = μAᵢ(d)·μBⱼ(φ) is an outer product, so each sum is the bilinear form μd·Y·μφ.
+    #[inline]
+    pub fn evaluate(&self, d: Real, phi: Real) -> WheelSpeeds {
+        let mut mu_d = [0.0; DISTANCE_SETS];
+        let mut mu_phi = [0.0; ANGLE_SETS];
+        memberships(d, &self.d_centres, self.d_sigma, self.d_spacing, &mut mu_d);
+        memberships(phi, &self.phi_centres, self.phi_sigma, self.phi_spacing, &mut mu_phi);
+        match self.t_norm {
+            TNorm::Product => self.bilinear(&mu_d, &mu_phi),
+            TNorm::Min => self.min_strengths(&mu_d, &mu_phi),
+        }
+    }
+
+    #[inline]
+    fn bilinear(&self, mu_d: &[Real; DISTANCE_SETS], mu_phi: &[Real; ANGLE_SETS]) -> WheelSpeeds {
+        let (mut num_r, mut num_l, mut sum_d) = (0.0, 0.0, 0.0);
+        for i in 0..DISTANCE_SETS {
+            let (mut row_r, mut row_l) = (0.0, 0.0);
+            for j in 0..ANGLE_SETS {
+                row_r += self.right[i][j] * mu_phi[j];
+                row_l += self.left[i][j] * mu_phi[j];
+            }
+            num_r += mu_d[i] * row_r;
+            num_l += mu_d[i] * row_l;
+            sum_d += mu_d[i];
+        }
+        let sum_phi: Real = mu_phi.iter().sum();
+        let inv = 1.0 / (sum_d * sum_phi);
+        WheelSpeeds { right: num_r * inv, left: num_l * inv }
+    }
+
+    fn min_strengths(&self, mu_d: &[Real; DISTANCE_SETS], mu_phi: &[Real; ANGLE_SETS]) -> WheelSpeeds {
+        let (mut num_r, mut num_l, mut den) = (0.0, 0.0, 0.0);
+        for i in 0..DISTANCE_SETS {
+            for j in 0..ANGLE_SETS {
+                let w = mu_d[i].min(mu_phi[j]);
+                num_r += w * self.right[i][j];
+                num_l += w * self.left[i][j];
+                den += w;
+            }
+        }
+        WheelSpeeds { right: num_r / den, left: num_l / den }
+    }
+}
+
+impl SugenoInference {
+    /// eq. (5)–(6) evaluated literally: 35 strengths, each membership with its own `exp`.
+    /// The reference that [`SugenoInference::evaluate`] is checked against.
+    pub fn evaluate_reference(&self, d: Real, phi: Real) -> WheelSpeeds {
+        use super::membership::gaussian;
+        let (mut num_r, mut num_l, mut den) = (0.0, 0.0, 0.0);
+        for i in 0..DISTANCE_SETS {
+            for j in 0..ANGLE_SETS {
+                let a = gaussian(d, self.d_centres[i], self.d_sigma);
+                let b = gaussian(phi, self.phi_centres[j], self.phi_sigma);
+                let w = match self.t_norm {
+                    TNorm::Product => a * b,
+                    TNorm::Min => a.min(b),
+                };
+                num_r += w * self.right[i][j];
+                num_l += w * self.left[i][j];
+                den += w;
+            }
+        }
+        WheelSpeeds { right: num_r / den, left: num_l / den }
+    }
+}
