@@ -121,7 +121,7 @@ impl Default for SelectionConfig {
         // NOTE: with ξ = 0 the standard rule hands over to the limit cycle when the robot is
         // already δ = 1 cm from the obstacle, heading at it at 0.2 m/s; the turn onto the
         // circle then costs more than δ and the robot touches (see README).
-        Self { rule: SelectionRule::Proposed, safety_margin: 0.01, detection_margin: 0.02 }
+        Self { rule: SelectionRule::Proposed, safety_margin: 0.01, detection_margin: 0.03 }
     }
 }
 
@@ -162,9 +162,9 @@ pub struct SlidingModeConfig {
 
 impl Default for SlidingModeConfig {
     fn default() -> Self {
-        // NOTE: k2 = 3 rad/s, not SPEC's 1: with 1 rad/s the 90° turn onto the circle under the
+        // NOTE: k2 = 5 rad/s, not SPEC's 1: with 1 rad/s the 90° turn onto the circle under the
         // `standard` rule (handed over at clearance δ + ξ) costs more than the margin.
-        Self { k1: 0.1, k2: 3.0, phi1: 0.01, phi2: 0.05, exact_angular_law: false, dimensionless_surface: true }
+        Self { k1: 0.1, k2: 5.0, phi1: 0.01, phi2: 0.05, exact_angular_law: false, dimensionless_surface: true }
     }
 }
 
@@ -182,13 +182,18 @@ pub struct PlantConfig {
     pub max_angular_accel: Real,
     /// Tyre grip: bound on the lateral acceleration that cancels slip [m/s²].
     pub max_lateral_accel: Real,
+    /// rapier's length unit [m]: its contact tolerances (allowed linear error 0.005 and
+    /// prediction distance 0.02 length units) scale with it.
+    pub length_unit: Real,
 }
 
 impl Default for PlantConfig {
     fn default() -> Self {
+        // NOTE: length_unit 0.01 m (a centimetre scene): rapier's default of 1 m would allow
+        // 5 mm of contact error around a 35 mm robot.
         // NOTE: 5 m/s² reaches the 0.3 m/s wheel limit in 60 ms: the motors are never the
         // bottleneck of this controller, contacts still bound the forces.
-        Self { time_step: 0.01, mass: 0.08, max_linear_accel: 5.0, max_angular_accel: 200.0, max_lateral_accel: 5.0 }
+        Self { time_step: 0.01, mass: 0.08, max_linear_accel: 5.0, max_angular_accel: 200.0, max_lateral_accel: 5.0, length_unit: 0.01 }
     }
 }
 
@@ -277,6 +282,7 @@ impl Config {
         positive("plant.max_linear_accel", p.max_linear_accel)?;
         positive("plant.max_angular_accel", p.max_angular_accel)?;
         positive("plant.max_lateral_accel", p.max_lateral_accel)?;
+        positive("plant.length_unit", p.length_unit)?;
         let e = &self.episode;
         positive("episode.goal_tolerance", e.goal_tolerance)?;
         positive("episode.time_limit", e.time_limit)?;

@@ -39,3 +39,7 @@ pub mod sliding_mode;
 pub use config::Config;
 pub use controller::{ControllerKind, HybridController};
 pub use map::Map;
+pub mod plot;
+pub mod report;
+pub mod surface;
+pub mod trace;

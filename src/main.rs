@@ -1,3 +1,16 @@
-fn main() {
-    println!("Hello, world!");
+//! The `hybridnav` binary: a thin clap front over the library. Exit status: 0 success,
+//! 1 a run that did not succeed (a value, not an error), 2 bad input or usage.
+
+mod cli;
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    match cli::run() {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("hybridnav: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
 }

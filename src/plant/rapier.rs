@@ -22,6 +22,7 @@ pub struct RapierPlant {
     max_dv: Real,
     max_dw: Real,
     max_dlat: Real,
+    contact_tolerance: Real,
 }
 
 impl RapierPlant {
@@ -31,6 +32,7 @@ impl RapierPlant {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;
         world.integration_parameters.dt = p.time_step;
+        world.integration_parameters.length_unit = p.length_unit;
         for o in obstacles {
             let collider = ColliderBuilder::ball(o.radius).translation(to_glam(o.centre())).friction(0.0).restitution(0.0);
             let _ = world.insert_collider(collider, None);
@@ -43,7 +45,9 @@ impl RapierPlant {
             .ccd_enabled(true);
         let collider = ColliderBuilder::ball(rr).mass(p.mass).friction(0.0).restitution(0.0);
         let (robot, robot_collider) = world.insert(body, collider);
+        let contact_tolerance = world.integration_parameters.allowed_linear_error();
         Self {
+            contact_tolerance,
             world,
             robot,
             robot_collider,
@@ -63,15 +67,18 @@ impl RapierPlant {
         (from_glam(body.linvel()), body.angvel())
     }
 
-    /// The deepest contact distance rapier reports for the robot (negative = penetration),
-    /// ignoring speculative contacts farther than `0`; `None` when it reports none.
+    /// The deepest contact distance of the robot's touching contacts in rapier's last step
+    /// (negative = penetration); `None` when there are none. A contact touches when it is at
+    /// or inside the surface, or when the solver pushed along it (impulse > 0) within rapier's
+    /// contact tolerance (its allowed linear error); speculative contacts farther away are
+    /// not collisions.
     pub fn deepest_contact(&self) -> Option<Real> {
         self.world
             .contact_pairs_with(self.robot_collider)
             .flat_map(|pair| pair.manifolds())
             .flat_map(|m| m.points.iter())
+            .filter(|c| c.dist <= 0.0 || (c.data.impulse > 0.0 && c.dist <= self.contact_tolerance))
             .map(|c| c.dist)
-            .filter(|&d| d <= 0.0)
             .reduce(Real::min)
     }
 }
