@@ -45,11 +45,22 @@ pub struct Annoyance {
 // the robot. An obstacle behind the robot cannot be hit by driving to the target, and without
 // this test a robot on the circle (where D = Dro = Rc) is never released from the orbit.
 #[inline]
-pub fn annoyance(rule: SelectionRule, robot: Vec2, target: Vec2, centre: Vec2, rc: Real, detection_margin: Real) -> Option<(Real, Real)> {
+pub fn annoyance(
+    rule: SelectionRule,
+    robot: Vec2,
+    target: Vec2,
+    centre: Vec2,
+    rc: Real,
+    detection_margin: Real,
+) -> Option<(Real, Real)> {
     let seg = target - robot;
     let len2 = seg.norm_squared();
     let rel = centre - robot;
-    let along = if len2 > 0.0 { rel.dot(&seg) / len2 } else { 0.0 };
+    let along = if len2 > 0.0 {
+        rel.dot(&seg) / len2
+    } else {
+        0.0
+    };
     if along <= 0.0 {
         return None;
     }
@@ -70,11 +81,19 @@ pub struct ObstacleSet {
 
 impl ObstacleSet {
     /// Precomputes Rc = Rr + Ro + δ for every obstacle.
-    pub fn new(obstacles: &[Obstacle], body_radius: Real, safety_margin: Real, detection_margin: Real) -> Self {
+    pub fn new(
+        obstacles: &[Obstacle],
+        body_radius: Real,
+        safety_margin: Real,
+        detection_margin: Real,
+    ) -> Self {
         Self {
             detection_margin,
             obstacles: obstacles.to_vec(),
-            convergence_radii: obstacles.iter().map(|o| o.convergence_radius(body_radius, safety_margin)).collect(),
+            convergence_radii: obstacles
+                .iter()
+                .map(|o| o.convergence_radius(body_radius, safety_margin))
+                .collect(),
         }
     }
 
@@ -100,19 +119,43 @@ impl ObstacleSet {
 
     /// Whether obstacle `index` is annoying for the robot at `robot` heading for `target`.
     #[inline]
-    pub fn is_annoying(&self, rule: SelectionRule, robot: Vec2, target: Vec2, index: usize) -> bool {
-        annoyance(rule, robot, target, self.obstacles[index].centre(), self.convergence_radii[index], self.detection_margin).is_some()
+    pub fn is_annoying(
+        &self,
+        rule: SelectionRule,
+        robot: Vec2,
+        target: Vec2,
+        index: usize,
+    ) -> bool {
+        annoyance(
+            rule,
+            robot,
+            target,
+            self.obstacles[index].centre(),
+            self.convergence_radii[index],
+            self.detection_margin,
+        )
+        .is_some()
     }
 
     /// The annoying obstacle whose projection on (l) is nearest the robot (§3.2 default), or
     /// `None` when the path is free and the attraction controller drives.
     pub fn select(&self, rule: SelectionRule, robot: Vec2, target: Vec2) -> Option<Annoyance> {
         let mut best: Option<Annoyance> = None;
-        for (index, (o, &rc)) in self.obstacles.iter().zip(&self.convergence_radii).enumerate() {
-            if let Some((along, distance)) = annoyance(rule, robot, target, o.centre(), rc, self.detection_margin)
+        for (index, (o, &rc)) in self
+            .obstacles
+            .iter()
+            .zip(&self.convergence_radii)
+            .enumerate()
+        {
+            if let Some((along, distance)) =
+                annoyance(rule, robot, target, o.centre(), rc, self.detection_margin)
                 && best.is_none_or(|b| along < b.along)
             {
-                best = Some(Annoyance { index, along, distance });
+                best = Some(Annoyance {
+                    index,
+                    along,
+                    distance,
+                });
             }
         }
         best

@@ -20,7 +20,10 @@ impl TargetInputs {
     pub fn new(pose: Pose, target: Vec2) -> Self {
         let dx = target.x - pose.x;
         let dy = target.y - pose.y;
-        Self { distance: dx.hypot(dy), bearing: wrap_angle(dy.atan2(dx) - pose.heading) }
+        Self {
+            distance: dx.hypot(dy),
+            bearing: wrap_angle(dy.atan2(dx) - pose.heading),
+        }
     }
 }
 
@@ -53,9 +56,15 @@ impl AttractionController {
     /// Wheel speeds for the inputs, clamped to the domains (SPEC §2), then saturated.
     #[inline]
     pub fn command_for(&self, inputs: TargetInputs) -> WheelSpeeds {
-        let d = inputs.distance.clamp(self.distance_domain.0, self.distance_domain.1);
-        let phi = inputs.bearing.clamp(self.bearing_domain.0, self.bearing_domain.1);
-        self.inference.evaluate(d, phi).saturate(self.wheel_speed_max)
+        let d = inputs
+            .distance
+            .clamp(self.distance_domain.0, self.distance_domain.1);
+        let phi = inputs
+            .bearing
+            .clamp(self.bearing_domain.0, self.bearing_domain.1);
+        self.inference
+            .evaluate(d, phi)
+            .saturate(self.wheel_speed_max)
     }
 
     /// Wheel speeds that steer the robot at `pose` to `target`.

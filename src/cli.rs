@@ -141,14 +141,21 @@ fn write_file(path: &Path, contents: &[u8]) -> Result<()> {
 }
 
 fn map_label(map: &Map, path: &Path) -> String {
-    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
     map.display_name(&stem).to_owned()
 }
 
 fn run_command(args: RunArgs) -> Result<ExitCode> {
     let config = args.config.load()?;
     let map = Map::load(&args.map, config.robot.body_radius)?;
-    let settings = RunSettings::new(config, args.selection.map(Into::into), args.controller.into());
+    let settings = RunSettings::new(
+        config,
+        args.selection.map(Into::into),
+        args.controller.into(),
+    );
     let keep = args.trace.is_some() || args.plot.is_some();
     let mut records: Vec<StepRecord> = Vec::new();
     let result = run_map(&map, &settings, |r| {
@@ -158,15 +165,29 @@ fn run_command(args: RunArgs) -> Result<ExitCode> {
     });
     let label = map_label(&map, &args.map);
     let c = &settings.config;
-    let report = RunReport::new(&label, c.selection.rule.label(), controller_label(settings.controller), &result);
+    let report = RunReport::new(
+        &label,
+        c.selection.rule.label(),
+        controller_label(settings.controller),
+        &result,
+    );
     if let Some(path) = &args.trace {
         let mut csv = Vec::new();
         hybridnav::trace::write_trace(&mut csv, &records)?;
         write_file(path, &csv)?;
     }
     if let Some(path) = &args.plot {
-        let title = format!("{label}: {} / {} — {}, {}", report.controller, report.selection, report.outcome, report.verdict);
-        let svg = hybridnav::plot::plot_run(&map, &records, c.robot.body_radius, c.selection.safety_margin, &title)?;
+        let title = format!(
+            "{label}: {} / {} — {}, {}",
+            report.controller, report.selection, report.outcome, report.verdict
+        );
+        let svg = hybridnav::plot::plot_run(
+            &map,
+            &records,
+            c.robot.body_radius,
+            c.selection.safety_margin,
+            &title,
+        )?;
         write_file(path, svg.as_bytes())?;
     }
     if args.json {
@@ -174,8 +195,13 @@ fn run_command(args: RunArgs) -> Result<ExitCode> {
     } else {
         println!("{}", report.to_text());
     }
-    let success = result.outcome == hybridnav::episode::Outcome::Reached && result.verdict() != hybridnav::certificate::Verdict::Collision;
-    Ok(if success { ExitCode::SUCCESS } else { ExitCode::from(1) })
+    let success = result.outcome == hybridnav::episode::Outcome::Reached
+        && result.verdict() != hybridnav::certificate::Verdict::Collision;
+    Ok(if success {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }
 
 fn controller_label(kind: ControllerKind) -> &'static str {
@@ -195,13 +221,20 @@ fn check_command(args: CheckArgs) -> Result<ExitCode> {
     for (i, a) in map.obstacles.iter().enumerate() {
         for b in &map.obstacles[i + 1..] {
             let gap = (a.centre() - b.centre()).norm();
-            if gap < a.convergence_radius(rr, s.safety_margin) + b.convergence_radius(rr, s.safety_margin) {
+            if gap
+                < a.convergence_radius(rr, s.safety_margin)
+                    + b.convergence_radius(rr, s.safety_margin)
+            {
                 overlaps += 1;
             }
         }
     }
     let target = map.target.to_vec();
-    let target_inside = map.obstacles.iter().filter(|o| (target - o.centre()).norm() < o.convergence_radius(rr, s.safety_margin)).count();
+    let target_inside = map
+        .obstacles
+        .iter()
+        .filter(|o| (target - o.centre()).norm() < o.convergence_radius(rr, s.safety_margin))
+        .count();
     println!(
         "{label}: ok, {} obstacles; {} overlapping convergence-circle pairs; target inside {} convergence circles",
         map.obstacles.len(),
@@ -216,7 +249,12 @@ fn surface_command(args: SurfaceArgs) -> Result<ExitCode> {
     let n = usize::from(args.resolution);
     let attraction = hybridnav::attraction::AttractionController::new(&config);
     let f = &config.fuzzy;
-    let points = hybridnav::surface::control_surface(&attraction, (f.distance_centres[0], f.distance_centres[4]), (f.angle_centres[0], f.angle_centres[6]), n);
+    let points = hybridnav::surface::control_surface(
+        &attraction,
+        (f.distance_centres[0], f.distance_centres[4]),
+        (f.angle_centres[0], f.angle_centres[6]),
+        n,
+    );
     let csv = hybridnav::surface::surface_csv(&points);
     if let Some(path) = &args.plot {
         let svg = hybridnav::plot::plot_surface(&points, n)?;

@@ -50,7 +50,13 @@ pub struct RobotConfig {
 impl Default for RobotConfig {
     fn default() -> Self {
         // NOTE: Khepera II datasheet values; published figures differ by a few mm.
-        Self { body_radius: 0.035, wheel_base: 0.053, wheel_radius: 0.008, wheel_speed_max: 0.30, nav_speed: 0.20 }
+        Self {
+            body_radius: 0.035,
+            wheel_base: 0.053,
+            wheel_radius: 0.008,
+            wheel_speed_max: 0.30,
+            nav_speed: 0.20,
+        }
     }
 }
 
@@ -93,7 +99,9 @@ impl Default for FuzzyConfig {
         Self {
             distance_centres: [0.0, 0.175, 0.35, 0.525, 0.70],
             distance_sigma: sigma_for_spacing(0.175),
-            angle_centres: [-FRAC_PI_2, -FRAC_PI_3, -FRAC_PI_6, 0.0, FRAC_PI_6, FRAC_PI_3, FRAC_PI_2],
+            angle_centres: [
+                -FRAC_PI_2, -FRAC_PI_3, -FRAC_PI_6, 0.0, FRAC_PI_6, FRAC_PI_3, FRAC_PI_2,
+            ],
             angle_sigma: sigma_for_spacing(FRAC_PI_6),
             levels: [0.0, 0.25, 0.5, 0.75, 1.0],
             right_table: TABLE_1_RIGHT,
@@ -121,7 +129,11 @@ impl Default for SelectionConfig {
         // NOTE: with ξ = 0 the standard rule hands over to the limit cycle when the robot is
         // already δ = 1 cm from the obstacle, heading at it at 0.2 m/s; the turn onto the
         // circle then costs more than δ and the robot touches (see README).
-        Self { rule: SelectionRule::Proposed, safety_margin: 0.01, detection_margin: 0.03 }
+        Self {
+            rule: SelectionRule::Proposed,
+            safety_margin: 0.01,
+            detection_margin: 0.03,
+        }
     }
 }
 
@@ -137,7 +149,10 @@ pub struct LimitCycleConfig {
 
 impl Default for LimitCycleConfig {
     fn default() -> Self {
-        Self { cruise_speed: 0.10, omega0: None }
+        Self {
+            cruise_speed: 0.10,
+            omega0: None,
+        }
     }
 }
 
@@ -164,7 +179,14 @@ impl Default for SlidingModeConfig {
     fn default() -> Self {
         // NOTE: k2 = 5 rad/s, not SPEC's 1: with 1 rad/s the 90° turn onto the circle under the
         // `standard` rule (handed over at clearance δ + ξ) costs more than the margin.
-        Self { k1: 0.1, k2: 5.0, phi1: 0.01, phi2: 0.05, exact_angular_law: false, dimensionless_surface: true }
+        Self {
+            k1: 0.1,
+            k2: 5.0,
+            phi1: 0.01,
+            phi2: 0.05,
+            exact_angular_law: false,
+            dimensionless_surface: true,
+        }
     }
 }
 
@@ -193,7 +215,14 @@ impl Default for PlantConfig {
         // 5 mm of contact error around a 35 mm robot.
         // NOTE: 5 m/s² reaches the 0.3 m/s wheel limit in 60 ms: the motors are never the
         // bottleneck of this controller, contacts still bound the forces.
-        Self { time_step: 0.01, mass: 0.08, max_linear_accel: 5.0, max_angular_accel: 200.0, max_lateral_accel: 5.0, length_unit: 0.01 }
+        Self {
+            time_step: 0.01,
+            mass: 0.08,
+            max_linear_accel: 5.0,
+            max_angular_accel: 200.0,
+            max_lateral_accel: 5.0,
+            length_unit: 0.01,
+        }
     }
 }
 
@@ -216,7 +245,13 @@ pub struct EpisodeConfig {
 
 impl Default for EpisodeConfig {
     fn default() -> Self {
-        Self { goal_tolerance: 0.005, time_limit: 120.0, stuck_window: 20.0, stuck_progress: 0.01, stop_on_collision: true }
+        Self {
+            goal_tolerance: 0.005,
+            time_limit: 120.0,
+            stuck_window: 20.0,
+            stuck_progress: 0.01,
+            stop_on_collision: true,
+        }
     }
 }
 
@@ -229,7 +264,11 @@ fn positive(field: &'static str, value: Real) -> Result<(), ConfigError> {
 }
 
 fn finite(field: &'static str, value: Real) -> Result<(), ConfigError> {
-    if value.is_finite() { Ok(()) } else { Err(ConfigError::NotFinite { field, value }) }
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(ConfigError::NotFinite { field, value })
+    }
 }
 
 fn increasing<const N: usize>(field: &'static str, centres: &[Real; N]) -> Result<(), ConfigError> {
@@ -264,7 +303,9 @@ impl Config {
         positive("selection.safety_margin", s.safety_margin)?;
         finite("selection.detection_margin", s.detection_margin)?;
         if s.detection_margin < 0.0 {
-            return Err(ConfigError::Inconsistent("selection.detection_margin must be >= 0"));
+            return Err(ConfigError::Inconsistent(
+                "selection.detection_margin must be >= 0",
+            ));
         }
         let lc = &self.limit_cycle;
         positive("limit_cycle.cruise_speed", lc.cruise_speed)?;
@@ -289,7 +330,9 @@ impl Config {
         positive("episode.stuck_window", e.stuck_window)?;
         finite("episode.stuck_progress", e.stuck_progress)?;
         if p.time_step > e.time_limit {
-            return Err(ConfigError::Inconsistent("plant.time_step is longer than episode.time_limit"));
+            return Err(ConfigError::Inconsistent(
+                "plant.time_step is longer than episode.time_limit",
+            ));
         }
         Ok(())
     }
@@ -297,7 +340,12 @@ impl Config {
     /// Parses RON text (`origin` names the file in messages) and validates it.
     pub fn from_ron_str(text: &str, origin: &str) -> Result<Self, crate::error::LoadError> {
         let config: Config = crate::error::parse_ron(text, origin)?;
-        config.validate().map_err(|source| crate::error::LoadError::Config { origin: origin.to_owned(), source })?;
+        config
+            .validate()
+            .map_err(|source| crate::error::LoadError::Config {
+                origin: origin.to_owned(),
+                source,
+            })?;
         Ok(config)
     }
 

@@ -113,7 +113,13 @@ impl HybridController {
     }
 
     /// The limit cycle around `obstacles[index]` with the direction of eq. (8)–(9).
-    pub fn limit_cycle_for(&self, obstacles: &ObstacleSet, index: usize, robot: Vec2, target: Vec2) -> LimitCycle {
+    pub fn limit_cycle_for(
+        &self,
+        obstacles: &ObstacleSet,
+        index: usize,
+        robot: Vec2,
+        target: Vec2,
+    ) -> LimitCycle {
         let centre = obstacles.obstacles()[index].centre();
         let radius = obstacles.convergence_radius(index);
         LimitCycle {
@@ -127,12 +133,22 @@ impl HybridController {
 
     /// Starts tracking `cycle` with the virtual target at `virtual_target`.
     pub fn start_avoidance(&mut self, obstacle: usize, cycle: LimitCycle, virtual_target: Vec2) {
-        self.avoidance = Some(Avoidance { obstacle, cycle, virtual_target });
+        self.avoidance = Some(Avoidance {
+            obstacle,
+            cycle,
+            virtual_target,
+        });
     }
 
     /// One control step: robot at `pose`, heading for `target` among `obstacles`; `dt` is
     /// the time until the next step (the virtual target advances by it).
-    pub fn step(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) -> ControlOutput {
+    pub fn step(
+        &mut self,
+        pose: Pose,
+        target: Vec2,
+        obstacles: &ObstacleSet,
+        dt: Real,
+    ) -> ControlOutput {
         if self.kind == ControllerKind::Hybrid {
             self.update_selection(pose.position(), target, obstacles);
         }
@@ -147,11 +163,16 @@ impl HybridController {
             Some(active) => {
                 let reference = active.cycle.reference(active.virtual_target);
                 let error = TrackingError::new(pose, active.virtual_target, reference.heading);
-                let scale = if self.gains.dimensionless_surface { active.cycle.surface_scale() } else { 1.0 };
+                let scale = if self.gains.dimensionless_surface {
+                    active.cycle.surface_scale()
+                } else {
+                    1.0
+                };
                 let (v, w) = sliding_mode_law(error, &reference, &self.gains, scale);
                 active.virtual_target = active.cycle.advance(active.virtual_target, dt);
                 ControlOutput {
-                    wheels: WheelSpeeds::from_unicycle(v, w, self.wheel_base).saturate(self.wheel_speed_max),
+                    wheels: WheelSpeeds::from_unicycle(v, w, self.wheel_base)
+                        .saturate(self.wheel_speed_max),
                     mode: Mode::Avoidance,
                     obstacle: Some(active.obstacle),
                     direction: Some(active.cycle.direction),

@@ -62,6 +62,8 @@ pub struct EpisodeResult {
     pub path_length_m: Real,
     /// Final distance to the target [m].
     pub final_distance_m: Real,
+    /// Final pose.
+    pub final_pose: Pose,
     /// Avoidance activations (attraction → avoidance, or a new obstacle).
     pub avoidance_activations: usize,
     /// Changes of mode.
@@ -106,16 +108,28 @@ pub struct RunSettings {
 
 impl RunSettings {
     /// Settings from a config with the selection rule overridden when `rule` is given.
-    pub fn new(mut config: Config, rule: Option<SelectionRule>, controller: ControllerKind) -> Self {
+    pub fn new(
+        mut config: Config,
+        rule: Option<SelectionRule>,
+        controller: ControllerKind,
+    ) -> Self {
         if let Some(rule) = rule {
             config.selection.rule = rule;
         }
-        Self { config, controller, plant: PlantKind::Rapier }
+        Self {
+            config,
+            controller,
+            plant: PlantKind::Rapier,
+        }
     }
 }
 
 /// Runs `map` to its end and returns the metrics; `observe` sees every step.
-pub fn run_map(map: &Map, settings: &RunSettings, observe: impl FnMut(&StepRecord)) -> EpisodeResult {
+pub fn run_map(
+    map: &Map,
+    settings: &RunSettings,
+    observe: impl FnMut(&StepRecord),
+) -> EpisodeResult {
     let c = &settings.config;
     match settings.plant {
         PlantKind::Rapier => {
@@ -130,12 +144,27 @@ pub fn run_map(map: &Map, settings: &RunSettings, observe: impl FnMut(&StepRecor
 }
 
 /// The closed loop on any plant: select, control, step, certify, until an outcome.
-pub fn run_loop<P: Plant>(plant: &mut P, map: &Map, settings: &RunSettings, mut observe: impl FnMut(&StepRecord)) -> EpisodeResult {
+pub fn run_loop<P: Plant>(
+    plant: &mut P,
+    map: &Map,
+    settings: &RunSettings,
+    mut observe: impl FnMut(&StepRecord),
+) -> EpisodeResult {
     let c = &settings.config;
     let rr = c.robot.body_radius;
-    let obstacles = ObstacleSet::new(&map.obstacles, rr, c.selection.safety_margin, c.selection.detection_margin);
+    let obstacles = ObstacleSet::new(
+        &map.obstacles,
+        rr,
+        c.selection.safety_margin,
+        c.selection.detection_margin,
+    );
     let mut controller = HybridController::new(c, settings.controller);
-    let mut certificate = Certificate::new(&map.obstacles, rr, c.selection.safety_margin, map.start.position());
+    let mut certificate = Certificate::new(
+        &map.obstacles,
+        rr,
+        c.selection.safety_margin,
+        map.start.position(),
+    );
     let target = map.target.to_vec();
     let dt = plant.time_step();
     let max_steps = (c.episode.time_limit / dt).ceil() as usize;
@@ -176,7 +205,10 @@ pub fn run_loop<P: Plant>(plant: &mut P, map: &Map, settings: &RunSettings, mut 
             if prev.mode != control.mode {
                 switches += 1;
             }
-            let accel = (control.wheels.right - prev.wheels.right).abs().max((control.wheels.left - prev.wheels.left).abs()) / dt;
+            let accel = (control.wheels.right - prev.wheels.right)
+                .abs()
+                .max((control.wheels.left - prev.wheels.left).abs())
+                / dt;
             max_accel = max_accel.max(accel);
         }
         if control.mode == Mode::Avoidance && last.is_none_or(|p| p.obstacle != control.obstacle) {
@@ -194,7 +226,12 @@ pub fn run_loop<P: Plant>(plant: &mut P, map: &Map, settings: &RunSettings, mut 
         if plant.in_contact() {
             certificate.note_plant_contact(time, next.position());
         }
-        observe(&StepRecord { time: time - dt, pose, control, clearance });
+        observe(&StepRecord {
+            time: time - dt,
+            pose,
+            control,
+            clearance,
+        });
         last = Some(control);
         pose = next;
     };
@@ -205,11 +242,16 @@ pub fn run_loop<P: Plant>(plant: &mut P, map: &Map, settings: &RunSettings, mut 
         steps,
         path_length_m: path_length,
         final_distance_m: final_distance,
+        final_pose: pose,
         avoidance_activations: activations,
         mode_switches: switches,
         max_wheel_accel: max_accel,
         max_tracking_error_m: max_tracking,
-        controller_step_ns: if steps > 0 { controller_ns as Real / steps as Real } else { 0.0 },
+        controller_step_ns: if steps > 0 {
+            controller_ns as Real / steps as Real
+        } else {
+            0.0
+        },
         certificate: *certificate.report(),
     }
 }

@@ -46,7 +46,12 @@ pub struct RunReport<'a> {
 
 impl<'a> RunReport<'a> {
     /// The report of `result` on map `map`.
-    pub fn new(map: &'a str, selection: &'static str, controller: &'static str, result: &EpisodeResult) -> Self {
+    pub fn new(
+        map: &'a str,
+        selection: &'static str,
+        controller: &'static str,
+        result: &EpisodeResult,
+    ) -> Self {
         let c = &result.certificate;
         Self {
             map,
@@ -81,7 +86,11 @@ impl<'a> RunReport<'a> {
             "{}: {} ({}), verdict {}\n  {} / {}: {:.2} s, {} steps, path {:.4} m, final distance {:.4} m\n  min clearance {:.4} m at {:.2} s, {} margin steps, {} avoidance activations, {} mode switches\n  controller step {:.0} ns",
             self.map,
             self.outcome,
-            if self.outcome == "reached" { "target reached" } else { "target not reached" },
+            if self.outcome == "reached" {
+                "target reached"
+            } else {
+                "target not reached"
+            },
             self.verdict,
             self.controller,
             self.selection,
@@ -97,7 +106,10 @@ impl<'a> RunReport<'a> {
             self.controller_step_ns,
         );
         if let Some(c) = self.contact {
-            text.push_str(&format!("\n  contact with obstacle {} at {:.3} s, robot at ({:.4}, {:.4})", c.obstacle, c.time, c.x, c.y));
+            text.push_str(&format!(
+                "\n  contact with obstacle {} at {:.3} s, robot at ({:.4}, {:.4})",
+                c.obstacle, c.time, c.x, c.y
+            ));
         }
         text
     }

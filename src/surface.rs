@@ -18,7 +18,12 @@ pub struct SurfacePoint {
 
 /// The surface on a `resolution` × `resolution` grid spanning the controller's domains
 /// (row-major: d outer, φ inner). `resolution` must be ≥ 2.
-pub fn control_surface(controller: &AttractionController, d_range: (Real, Real), phi_range: (Real, Real), resolution: usize) -> Vec<SurfacePoint> {
+pub fn control_surface(
+    controller: &AttractionController,
+    d_range: (Real, Real),
+    phi_range: (Real, Real),
+    resolution: usize,
+) -> Vec<SurfacePoint> {
     let n = resolution.max(2);
     let step = |(lo, hi): (Real, Real), k: usize| lo + (hi - lo) * k as Real / (n - 1) as Real;
     let mut points = Vec::with_capacity(n * n);
@@ -26,8 +31,16 @@ pub fn control_surface(controller: &AttractionController, d_range: (Real, Real),
         let d = step(d_range, i);
         for j in 0..n {
             let phi = step(phi_range, j);
-            let w = controller.command_for(crate::attraction::TargetInputs { distance: d, bearing: phi });
-            points.push(SurfacePoint { d, phi, vr: w.right, vl: w.left });
+            let w = controller.command_for(crate::attraction::TargetInputs {
+                distance: d,
+                bearing: phi,
+            });
+            points.push(SurfacePoint {
+                d,
+                phi,
+                vr: w.right,
+                vl: w.left,
+            });
         }
     }
     points
@@ -37,7 +50,10 @@ pub fn control_surface(controller: &AttractionController, d_range: (Real, Real),
 pub fn surface_csv(points: &[SurfacePoint]) -> String {
     let mut csv = String::from("d,phi,vr,vl\n");
     for p in points {
-        csv.push_str(&format!("{:.6},{:.6},{:.6},{:.6}\n", p.d, p.phi, p.vr, p.vl));
+        csv.push_str(&format!(
+            "{:.6},{:.6},{:.6},{:.6}\n",
+            p.d, p.phi, p.vr, p.vl
+        ));
     }
     csv
 }

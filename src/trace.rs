@@ -13,13 +13,31 @@ pub fn write_trace(out: &mut impl Write, records: &[StepRecord]) -> std::io::Res
         let c = &r.control;
         let obstacle = c.obstacle.map_or(String::new(), |i| i.to_string());
         let direction = c.direction.map_or("", |d| d.label());
-        let (xe, ye, ae) = c.tracking.map_or((String::new(), String::new(), String::new()), |e| {
-            (format!("{:.6}", e.x_e), format!("{:.6}", e.y_e), format!("{:.6}", e.alpha_e))
-        });
+        let (xe, ye, ae) = c
+            .tracking
+            .map_or((String::new(), String::new(), String::new()), |e| {
+                (
+                    format!("{:.6}", e.x_e),
+                    format!("{:.6}", e.y_e),
+                    format!("{:.6}", e.alpha_e),
+                )
+            });
         writeln!(
             out,
             "{:.4},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{},{},{},{},{:.6}",
-            r.time, r.pose.x, r.pose.y, r.pose.heading, c.wheels.right, c.wheels.left, c.mode.label(), obstacle, direction, xe, ye, ae, r.clearance
+            r.time,
+            r.pose.x,
+            r.pose.y,
+            r.pose.heading,
+            c.wheels.right,
+            c.wheels.left,
+            c.mode.label(),
+            obstacle,
+            direction,
+            xe,
+            ye,
+            ae,
+            r.clearance
         )?;
     }
     Ok(())

@@ -1,1 +1,20 @@
-mod a{} 
+//! hybridnav's integration tests, one binary (STYLE: autotests = false).
+
+mod common;
+
+/// The certificate against a dense brute-force check.
+mod certificate;
+/// The CLI contract: exit codes, JSON, messages naming the place, nothing written.
+mod cli;
+/// Config: RON round trip, unknown fields, invalid values.
+mod config;
+/// Tables 1–2, the sign check, the fast inference path against eq. (5)–(6).
+mod fuzzy_tables;
+/// Figure 8 and the direction rule of eq. (8)–(9).
+mod limit_cycle;
+/// Figures 13–14: proposed against standard on the paper's scene.
+mod paper_scenes;
+/// The rapier plant: contacts stop the robot; paper scenes certified.
+mod physics;
+/// Figures 11–12 and the Lyapunov property of the sliding surface.
+mod sliding_mode;

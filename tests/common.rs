@@ -1,0 +1,44 @@
+//! Shared helpers: shipped maps, runs on either plant.
+
+use hybridnav::action_selection::SelectionRule;
+use hybridnav::episode::{EpisodeResult, PlantKind, RunSettings, StepRecord, run_map};
+use hybridnav::{Config, ControllerKind, Map};
+use std::path::{Path, PathBuf};
+
+/// Path of a shipped map.
+pub fn map_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("maps")
+        .join(name)
+}
+
+/// Every shipped map.
+pub fn shipped_maps() -> Vec<PathBuf> {
+    let mut maps: Vec<PathBuf> =
+        std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("maps"))
+            .expect("maps/ exists")
+            .map(|e| e.expect("dir entry").path())
+            .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+            .collect();
+    maps.sort();
+    maps
+}
+
+/// Loads a shipped map with the default body radius.
+pub fn load(name: &str) -> Map {
+    Map::load(&map_path(name), Config::default().robot.body_radius).expect("shipped map loads")
+}
+
+/// Runs `map` with the default config, the given rule, controller and plant; keeps the trace.
+pub fn run(
+    map: &Map,
+    rule: SelectionRule,
+    controller: ControllerKind,
+    plant: PlantKind,
+) -> (EpisodeResult, Vec<StepRecord>) {
+    let mut settings = RunSettings::new(Config::default(), Some(rule), controller);
+    settings.plant = plant;
+    let mut records = Vec::new();
+    let result = run_map(map, &settings, |r| records.push(*r));
+    (result, records)
+}

@@ -1,0 +1,98 @@
+use crate::common::{load, run};
+use hybridnav::action_selection::SelectionRule;
+use hybridnav::certificate::Verdict;
+use hybridnav::episode::{Outcome, PlantKind};
+use hybridnav::math::Pose;
+use hybridnav::obstacle::Obstacle;
+use hybridnav::plant::{Plant, RapierPlant};
+use hybridnav::robot::WheelSpeeds;
+use hybridnav::{Config, ControllerKind};
+
+/// A robot commanded straight into an obstacle at the hardware wheel limit is stopped by
+/// rapier's contact: it never passes through, and the contact is reported.
+#[test]
+fn robot_driven_into_an_obstacle_is_stopped_not_tunnelled() {
+    let config = Config::default();
+    let rr = config.robot.body_radius;
+    let obstacle = Obstacle::new(0.20, 0.0, 0.02);
+    for speed in [config.robot.wheel_speed_max, 1.0] {
+        let mut plant = RapierPlant::new(&config, Pose::new(0.0, 0.0, 0.0), &[obstacle]);
+        let mut touched = false;
+        let mut deepest: f64 = 0.0;
+        for _ in 0..300 {
+            plant.step(WheelSpeeds {
+                right: speed,
+                left: speed,
+            });
+            let p = plant.pose();
+            let gap = (p.position() - obstacle.centre()).norm() - rr - obstacle.radius;
+            deepest = deepest.min(gap);
+            touched |= plant.in_contact();
+            assert!(
+                p.x < obstacle.x,
+                "passed the obstacle's centre at {speed} m/s: {p:?}"
+            );
+        }
+        assert!(touched, "no contact reported at {speed} m/s");
+        assert!(deepest > -1e-3, "penetrated {deepest} m at {speed} m/s");
+        let final_pose = plant.pose();
+        assert!(
+            final_pose.x > 0.20 - 0.02 - rr - 0.002,
+            "stopped too early: {final_pose:?}"
+        );
+    }
+}
+
+/// The plant follows eq. (1) when nothing is in the way: a straight command drives straight.
+#[test]
+fn free_plant_tracks_the_commanded_unicycle_speeds() {
+    let config = Config::default();
+    let mut plant = RapierPlant::new(&config, Pose::new(0.0, 0.0, 0.5), &[]);
+    let wheels = WheelSpeeds::from_unicycle(0.1, 0.5, config.robot.wheel_base);
+    for _ in 0..200 {
+        plant.step(wheels);
+    }
+    let (v, w) = plant.velocity();
+    assert!(
+        (v.norm() - 0.1).abs() < 1e-3 && (w - 0.5).abs() < 1e-3,
+        "v {v:?}, w {w}"
+    );
+    let p = plant.pose();
+    assert!((p.heading - (0.5 + 0.5 * 2.0)).abs() < 0.05, "{p:?}");
+}
+
+#[test]
+fn paper_scenes_reach_the_target_certified_without_collision() {
+    for name in ["paper-fig13.ron", "paper-fig15.ron"] {
+        let map = load(name);
+        let (r, _) = run(
+            &map,
+            SelectionRule::Proposed,
+            ControllerKind::Hybrid,
+            PlantKind::Rapier,
+        );
+        assert_eq!(r.outcome, Outcome::Reached, "{name}: {r:?}");
+        assert!(
+            matches!(r.verdict(), Verdict::Clear | Verdict::Margin),
+            "{name}: {r:?}"
+        );
+        assert!(r.certificate.min_clearance > 0.0);
+    }
+}
+
+/// The attraction controller alone drives into the Figure 13 obstacle: the certificate fails.
+#[test]
+fn fuzzy_alone_collides_and_the_certificate_says_so() {
+    let map = load("paper-fig13.ron");
+    let (r, _) = run(
+        &map,
+        SelectionRule::Proposed,
+        ControllerKind::Fuzzy,
+        PlantKind::Rapier,
+    );
+    assert_eq!(r.verdict(), Verdict::Collision, "{r:?}");
+    assert_eq!(r.outcome, Outcome::Collision);
+    let contact = r.certificate.contact.expect("contact recorded");
+    assert_eq!(contact.obstacle, 0);
+    assert!(contact.time > 0.5 && contact.time < 3.0, "{contact:?}");
+}
