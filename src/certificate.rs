@@ -12,7 +12,7 @@ use parry2d_f64::shape::Ball;
 use serde::Serialize;
 
 /// The certificate's verdict on a run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Verdict {
     /// Every clearance stayed ≥ δ.

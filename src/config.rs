@@ -173,6 +173,9 @@ pub struct SlidingModeConfig {
     /// Use γ = arctan(κ·vr·ye) with κ = 1/(ω0·Rc²) (dimensionless, default) instead of the
     /// paper's literal γ = arctan(vr·ye) in SI units.
     pub dimensionless_surface: bool,
+    /// Run the virtual target at max(cos αe, 0) times its speed, so that it waits while the
+    /// robot faces away from it (default on; off is the paper's constant profile).
+    pub heading_gate: bool,
 }
 
 impl Default for SlidingModeConfig {
@@ -186,6 +189,7 @@ impl Default for SlidingModeConfig {
             phi2: 0.05,
             exact_angular_law: false,
             dimensionless_surface: true,
+            heading_gate: true,
         }
     }
 }

@@ -21,6 +21,16 @@ pub enum ControllerKind {
     Fuzzy,
 }
 
+impl ControllerKind {
+    /// `"hybrid"` or `"fuzzy"`.
+    pub fn label(self) -> &'static str {
+        match self {
+            ControllerKind::Hybrid => "hybrid",
+            ControllerKind::Fuzzy => "fuzzy",
+        }
+    }
+}
+
 /// The behaviour active in one step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Mode {
@@ -163,13 +173,23 @@ impl HybridController {
             Some(active) => {
                 let reference = active.cycle.reference(active.virtual_target);
                 let error = TrackingError::new(pose, active.virtual_target, reference.heading);
+                // NOTE: alignment gate (our engineering): the virtual target's speed profile is
+                // scaled by g = max(cos αe, 0), so it waits while the robot faces away from it
+                // (when avoidance starts behind the robot) instead of running off and leaving a
+                // tracking error larger than δ. On the sliding surface αe ≈ −γ is small, g ≈ 1.
+                let gate = if self.gains.heading_gate {
+                    error.alpha_e.cos().max(0.0)
+                } else {
+                    1.0
+                };
+                let reference = reference.scaled(gate);
                 let scale = if self.gains.dimensionless_surface {
                     active.cycle.surface_scale()
                 } else {
                     1.0
                 };
                 let (v, w) = sliding_mode_law(error, &reference, &self.gains, scale);
-                active.virtual_target = active.cycle.advance(active.virtual_target, dt);
+                active.virtual_target = active.cycle.advance(active.virtual_target, dt * gate);
                 ControlOutput {
                     wheels: WheelSpeeds::from_unicycle(v, w, self.wheel_base)
                         .saturate(self.wheel_speed_max),

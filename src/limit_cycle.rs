@@ -75,6 +75,20 @@ pub struct Reference {
     pub accel: Real,
 }
 
+impl Reference {
+    /// The same path run at `g` times the speed: velocity, vr, wr and v̇r scaled by g.
+    #[inline]
+    pub fn scaled(self, g: Real) -> Self {
+        Self {
+            velocity: self.velocity * g,
+            speed: self.speed * g,
+            heading: self.heading,
+            turn_rate: self.turn_rate * g,
+            accel: self.accel * g,
+        }
+    }
+}
+
 /// One limit cycle: centre, radius Rc, direction a, rate ω0 and speed cap v_ref.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LimitCycle {

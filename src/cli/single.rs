@@ -1,87 +1,16 @@
-//! Command-line parsing (clap derive) and dispatch. Flags become validated library values
-//! before any work starts; nothing is written unless the inputs were valid.
+//! `run`, `check` and `surface`: one map, or the fuzzy controller alone.
 
-use anyhow::{Context, Result};
-use clap::{Args, Parser, Subcommand, ValueEnum};
-use hybridnav::action_selection::SelectionRule;
+use super::{ConfigArg, Controller, Selection, map_label, write_file};
+use anyhow::Result;
+use clap::Args;
+use hybridnav::Map;
 use hybridnav::episode::{RunSettings, StepRecord, run_map};
 use hybridnav::report::RunReport;
-use hybridnav::{Config, ControllerKind, Map};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Hybrid fuzzy-sliding mode navigation (Boujelben et al. 2016) on rapier2d, certified by parry2d.
-#[derive(Parser)]
-#[command(name = "hybridnav", version, about)]
-struct Cli {
-    #[command(subcommand)]
-    command: Command,
-}
-
-#[derive(Subcommand)]
-enum Command {
-    /// Run one map on the rapier2d plant and certify its clearance.
-    Run(RunArgs),
-    /// Validate a map (and config) without running it.
-    Check(CheckArgs),
-    /// Tabulate or plot the fuzzy controller's control surface.
-    Surface(SurfaceArgs),
-}
-
-/// Selection rule on the command line.
-#[derive(Clone, Copy, ValueEnum)]
-enum Selection {
-    /// D ≤ Rc (the paper's rule).
-    Proposed,
-    /// Dro ≤ Rc (the baseline).
-    Standard,
-}
-
-impl From<Selection> for SelectionRule {
-    fn from(s: Selection) -> Self {
-        match s {
-            Selection::Proposed => SelectionRule::Proposed,
-            Selection::Standard => SelectionRule::Standard,
-        }
-    }
-}
-
-/// Controller on the command line.
-#[derive(Clone, Copy, ValueEnum)]
-enum Controller {
-    /// Fuzzy attraction plus limit-cycle avoidance.
-    Hybrid,
-    /// Fuzzy attraction alone (ignores obstacles).
-    Fuzzy,
-}
-
-impl From<Controller> for ControllerKind {
-    fn from(c: Controller) -> Self {
-        match c {
-            Controller::Hybrid => ControllerKind::Hybrid,
-            Controller::Fuzzy => ControllerKind::Fuzzy,
-        }
-    }
-}
-
 #[derive(Args)]
-struct ConfigArg {
-    /// Configuration file (RON); defaults are SPEC's.
-    #[arg(long, value_name = "CFG")]
-    config: Option<PathBuf>,
-}
-
-impl ConfigArg {
-    fn load(&self) -> Result<Config> {
-        match &self.config {
-            Some(path) => Ok(Config::load(path)?),
-            None => Ok(Config::default()),
-        }
-    }
-}
-
-#[derive(Args)]
-struct RunArgs {
+pub(crate) struct RunArgs {
     /// Map file (RON).
     map: PathBuf,
     #[command(flatten)]
@@ -104,7 +33,7 @@ struct RunArgs {
 }
 
 #[derive(Args)]
-struct CheckArgs {
+pub(crate) struct CheckArgs {
     /// Map file (RON).
     map: PathBuf,
     #[command(flatten)]
@@ -112,7 +41,7 @@ struct CheckArgs {
 }
 
 #[derive(Args)]
-struct SurfaceArgs {
+pub(crate) struct SurfaceArgs {
     #[command(flatten)]
     config: ConfigArg,
     /// Write the grid as CSV (d,phi,vr,vl); without --csv or --plot it goes to stdout.
@@ -126,29 +55,7 @@ struct SurfaceArgs {
     resolution: u16,
 }
 
-/// Parses the command line and runs the command.
-pub fn run() -> Result<ExitCode> {
-    let cli = Cli::parse();
-    match cli.command {
-        Command::Run(args) => run_command(args),
-        Command::Check(args) => check_command(args),
-        Command::Surface(args) => surface_command(args),
-    }
-}
-
-fn write_file(path: &Path, contents: &[u8]) -> Result<()> {
-    std::fs::write(path, contents).with_context(|| format!("{}: cannot write", path.display()))
-}
-
-fn map_label(map: &Map, path: &Path) -> String {
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    map.display_name(&stem).to_owned()
-}
-
-fn run_command(args: RunArgs) -> Result<ExitCode> {
+pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
     let config = args.config.load()?;
     let map = Map::load(&args.map, config.robot.body_radius)?;
     let settings = RunSettings::new(
@@ -168,7 +75,7 @@ fn run_command(args: RunArgs) -> Result<ExitCode> {
     let report = RunReport::new(
         &label,
         c.selection.rule.label(),
-        controller_label(settings.controller),
+        settings.controller.label(),
         &result,
     );
     if let Some(path) = &args.trace {
@@ -204,14 +111,7 @@ fn run_command(args: RunArgs) -> Result<ExitCode> {
     })
 }
 
-fn controller_label(kind: ControllerKind) -> &'static str {
-    match kind {
-        ControllerKind::Hybrid => "hybrid",
-        ControllerKind::Fuzzy => "fuzzy",
-    }
-}
-
-fn check_command(args: CheckArgs) -> Result<ExitCode> {
+pub(crate) fn check_command(args: CheckArgs) -> Result<ExitCode> {
     let config = args.config.load()?;
     let map = Map::load(&args.map, config.robot.body_radius)?;
     let label = map_label(&map, &args.map);
@@ -244,7 +144,7 @@ fn check_command(args: CheckArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn surface_command(args: SurfaceArgs) -> Result<ExitCode> {
+pub(crate) fn surface_command(args: SurfaceArgs) -> Result<ExitCode> {
     let config = args.config.load()?;
     let n = usize::from(args.resolution);
     let attraction = hybridnav::attraction::AttractionController::new(&config);

@@ -1,0 +1,256 @@
+//! `gen`, `stress` and `merge`: random clutter at scale.
+
+use super::{ConfigArg, Controller, Selection, write_file};
+use anyhow::{Context, Result, bail};
+use clap::{Args, ValueEnum};
+use hybridnav::action_selection::SelectionRule;
+use hybridnav::clutter::{ClutterSpec, Density, generate};
+use hybridnav::episode::RunSettings;
+use hybridnav::stress::shrink::write_failure;
+use hybridnav::stress::summary::BatchSettings;
+use hybridnav::stress::{Shard, StressReport, StressSpec, run_batch};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Obstacle spacing on the command line.
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum DensityArg {
+    /// Convergence circles apart (the paper's assumption).
+    Sparse,
+    /// Only bodies apart.
+    Dense,
+}
+
+impl From<DensityArg> for Density {
+    fn from(d: DensityArg) -> Self {
+        match d {
+            DensityArg::Sparse => Density::Sparse,
+            DensityArg::Dense => Density::Dense,
+        }
+    }
+}
+
+#[derive(Args)]
+pub(crate) struct GenArgs {
+    /// Seed: the same seed gives the same map everywhere.
+    #[arg(long)]
+    seed: u64,
+    /// Number of obstacles.
+    #[arg(long, default_value_t = 20)]
+    obstacles: usize,
+    /// Obstacle spacing.
+    #[arg(long, value_enum, default_value = "sparse")]
+    density: DensityArg,
+    /// Output file (default: stdout).
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    output: Option<PathBuf>,
+    #[command(flatten)]
+    config: ConfigArg,
+}
+
+#[derive(Args)]
+pub(crate) struct StressArgs {
+    /// Number of maps M.
+    #[arg(long, default_value_t = 1000)]
+    maps: usize,
+    /// Base seed S (map i has seed S + i).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Obstacles per map.
+    #[arg(long, default_value_t = 20)]
+    obstacles: usize,
+    /// Obstacle spacing.
+    #[arg(long, value_enum, default_value = "sparse")]
+    density: DensityArg,
+    /// Action-selection rule (overrides the config).
+    #[arg(long, value_enum)]
+    selection: Option<Selection>,
+    /// Which controller drives.
+    #[arg(long, value_enum, default_value = "hybrid")]
+    controller: Controller,
+    #[command(flatten)]
+    config: ConfigArg,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "J")]
+    jobs: Option<usize>,
+    /// Print one JSON object (summary and episodes) on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Write every failing map, and a shrunk copy, into this directory.
+    #[arg(long, value_name = "DIR")]
+    failures: Option<PathBuf>,
+    /// Run both selection rules on the same maps and compare path lengths.
+    #[arg(long)]
+    compare: bool,
+    /// Run only shard I of N (maps whose index ≡ I mod N). Without it, Slurm's
+    /// SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT or Kubernetes' JOB_COMPLETION_INDEX
+    /// (with --shard-count) are used when set.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<String>,
+    /// Shard count N for an index taken from the environment.
+    #[arg(long, value_name = "N")]
+    shard_count: Option<usize>,
+}
+
+#[derive(Args)]
+pub(crate) struct MergeArgs {
+    /// Shard reports (`stress --json` outputs).
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// Print the merged report as JSON (default: the human summary).
+    #[arg(long)]
+    json: bool,
+}
+
+pub(crate) fn gen_command(args: GenArgs) -> Result<ExitCode> {
+    let config = args.config.load()?;
+    let spec = ClutterSpec::new(args.obstacles, args.density.into(), &config);
+    let map = generate(args.seed, &spec)?;
+    let text = format!("{}\n", map.to_ron_string()?);
+    match &args.output {
+        Some(path) => write_file(path, text.as_bytes())?,
+        None => print!("{text}"),
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn resolve_shard(args: &StressArgs) -> Result<Shard> {
+    if let Some(text) = &args.shard {
+        return Ok(Shard::parse(text)?);
+    }
+    Ok(Shard::from_env(|k| std::env::var(k).ok(), args.shard_count)?.unwrap_or(Shard::ALL))
+}
+
+pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
+    let config = args.config.load()?;
+    if args.maps == 0 {
+        bail!("--maps must be at least 1");
+    }
+    let shard = resolve_shard(&args)?;
+    let jobs = args
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if jobs == 0 {
+        bail!("--jobs must be at least 1");
+    }
+    let clutter = ClutterSpec::new(args.obstacles, args.density.into(), &config);
+    let rule = if args.compare {
+        SelectionRule::Proposed
+    } else {
+        args.selection.map_or(config.selection.rule, Into::into)
+    };
+    let settings = RunSettings::new(config, Some(rule), args.controller.into());
+    let spec = StressSpec {
+        maps: args.maps,
+        seed: args.seed,
+        clutter,
+        settings,
+        shard,
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .context("cannot start the worker threads")?;
+    let maps = pool.install(|| spec.generate_all())?;
+    if let Some(dir) = &args.failures {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("{}: cannot create the failures directory", dir.display()))?;
+    }
+
+    let runs = maps.len() * if args.compare { 2 } else { 1 };
+    let bar = ProgressBar::new(runs as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} episodes, {per_sec}, eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let tick = || bar.inc(1);
+    let started = Instant::now();
+    let (episodes, compare_episodes) = pool.install(|| {
+        let main = run_batch(&spec, &maps, rule, &tick);
+        let other = if args.compare {
+            run_batch(&spec, &maps, SelectionRule::Standard, &tick)
+        } else {
+            Vec::new()
+        };
+        (main, other)
+    });
+    let wall = started.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+
+    let batch = BatchSettings {
+        batch_maps: spec.maps,
+        seed: spec.seed,
+        obstacles: spec.clutter.obstacles,
+        density: spec.clutter.density.label().to_owned(),
+        selection: rule.label().to_owned(),
+        controller: spec.settings.controller.label().to_owned(),
+        compare: args.compare,
+    };
+    let report = StressReport::new(
+        batch,
+        (shard != Shard::ALL).then_some(shard),
+        episodes,
+        compare_episodes,
+        wall,
+    );
+
+    if let Some(dir) = &args.failures {
+        let failing: Vec<_> = report.episodes.iter().filter(|e| e.failed()).collect();
+        let written: Result<Vec<_>, std::io::Error> = pool.install(|| {
+            use rayon::prelude::*;
+            failing
+                .par_iter()
+                .map(|record| {
+                    let map = &maps
+                        .iter()
+                        .find(|(i, _)| *i == record.index)
+                        .expect("every failing map was generated")
+                        .1;
+                    write_failure(dir, record, map, &spec.settings)
+                })
+                .collect()
+        });
+        let written =
+            written.with_context(|| format!("{}: cannot write a failure", dir.display()))?;
+        eprintln!(
+            "wrote {} failing maps (and shrunk copies) to {}",
+            written.len(),
+            dir.display()
+        );
+    }
+
+    if args.json {
+        println!("{}", serde_json::to_string(&report)?);
+    } else {
+        println!("{}", report.to_text());
+    }
+    Ok(if report.summary.collisions > 0 {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+pub(crate) fn merge_command(args: MergeArgs) -> Result<ExitCode> {
+    let mut reports = Vec::with_capacity(args.files.len());
+    for path in &args.files {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("{}: cannot read", path.display()))?;
+        let report: StressReport = serde_json::from_str(&text)
+            .with_context(|| format!("{}: not a `stress --json` report", path.display()))?;
+        reports.push(report);
+    }
+    let merged = StressReport::merge(reports)?;
+    if args.json {
+        println!("{}", serde_json::to_string(&merged)?);
+    } else {
+        println!("{}", merged.to_text());
+    }
+    Ok(if merged.summary.collisions > 0 {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
+}

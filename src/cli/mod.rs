@@ -1,0 +1,116 @@
+//! Command-line parsing (clap derive) and dispatch. Flags become validated library values
+//! before any work starts; nothing is written unless the inputs were valid.
+
+mod batch;
+mod single;
+
+use anyhow::{Context, Result};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use hybridnav::action_selection::SelectionRule;
+use hybridnav::{Config, ControllerKind, Map};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Hybrid fuzzy-sliding mode navigation (Boujelben et al. 2016) on rapier2d, certified by parry2d.
+pub(crate) use batch::{GenArgs, MergeArgs, StressArgs};
+pub(crate) use single::{CheckArgs, RunArgs, SurfaceArgs};
+
+#[derive(Parser)]
+#[command(name = "hybridnav", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one map on the rapier2d plant and certify its clearance.
+    Run(RunArgs),
+    /// Validate a map (and config) without running it.
+    Check(CheckArgs),
+    /// Tabulate or plot the fuzzy controller's control surface.
+    Surface(SurfaceArgs),
+    /// Write a seeded random cluttered map.
+    Gen(GenArgs),
+    /// Run many generated maps in parallel and summarise them.
+    Stress(StressArgs),
+    /// Combine `stress --json` shard reports into the unsharded summary.
+    Merge(MergeArgs),
+}
+
+/// Selection rule on the command line.
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum Selection {
+    /// D ≤ Rc (the paper's rule).
+    Proposed,
+    /// Dro ≤ Rc (the baseline).
+    Standard,
+}
+
+impl From<Selection> for SelectionRule {
+    fn from(s: Selection) -> Self {
+        match s {
+            Selection::Proposed => SelectionRule::Proposed,
+            Selection::Standard => SelectionRule::Standard,
+        }
+    }
+}
+
+/// Controller on the command line.
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum Controller {
+    /// Fuzzy attraction plus limit-cycle avoidance.
+    Hybrid,
+    /// Fuzzy attraction alone (ignores obstacles).
+    Fuzzy,
+}
+
+impl From<Controller> for ControllerKind {
+    fn from(c: Controller) -> Self {
+        match c {
+            Controller::Hybrid => ControllerKind::Hybrid,
+            Controller::Fuzzy => ControllerKind::Fuzzy,
+        }
+    }
+}
+
+#[derive(Args)]
+pub(crate) struct ConfigArg {
+    /// Configuration file (RON); defaults are SPEC's.
+    #[arg(long, value_name = "CFG")]
+    pub(crate) config: Option<PathBuf>,
+}
+
+impl ConfigArg {
+    pub(crate) fn load(&self) -> Result<Config> {
+        match &self.config {
+            Some(path) => Ok(Config::load(path)?),
+            None => Ok(Config::default()),
+        }
+    }
+}
+
+/// Parses the command line and runs the command.
+pub fn run() -> Result<ExitCode> {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run(args) => single::run_command(args),
+        Command::Check(args) => single::check_command(args),
+        Command::Surface(args) => single::surface_command(args),
+        Command::Gen(args) => batch::gen_command(args),
+        Command::Stress(args) => batch::stress_command(args),
+        Command::Merge(args) => batch::merge_command(args),
+    }
+}
+
+pub(crate) fn write_file(path: &Path, contents: &[u8]) -> Result<()> {
+    std::fs::write(path, contents).with_context(|| format!("{}: cannot write", path.display()))
+}
+
+pub(crate) fn map_label(map: &Map, path: &Path) -> String {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    map.display_name(&stem).to_owned()
+}
