@@ -34,6 +34,8 @@ pub struct AttractionController {
     distance_domain: (Real, Real),
     bearing_domain: (Real, Real),
     wheel_speed_max: Real,
+    far_field_turning: bool,
+    large_centre: Real,
 }
 
 impl AttractionController {
@@ -45,6 +47,8 @@ impl AttractionController {
             distance_domain: (f.distance_centres[0], f.distance_centres[4]),
             bearing_domain: (f.angle_centres[0], f.angle_centres[6]),
             wheel_speed_max: config.robot.wheel_speed_max,
+            far_field_turning: f.far_field_turning,
+            large_centre: f.distance_centres[3],
         }
     }
 
@@ -54,11 +58,21 @@ impl AttractionController {
     }
 
     /// Wheel speeds for the inputs, clamped to the domains (SPEC §2), then saturated.
+    ///
+    /// With `far_field_turning` the distance fed to the rules is also capped at
+    /// d_max − (d_max − d_L)·min(1, |φ|/(π/3)), d_L the centre of L.
+    // NOTE: row VL of Tables 1–2 is uniform, so beyond the paper's 0.70 m domain its controller
+    // cannot turn: a robot that starts facing away from a target 1 m off drives away on a
+    // circle of metres. The cap lets the target's bearing reach the L row, which steers; below
+    // d_L (0.525 m) nothing changes, and with the target ahead the VL row still cruises.
     #[inline]
     pub fn command_for(&self, inputs: TargetInputs) -> WheelSpeeds {
-        let d = inputs
-            .distance
-            .clamp(self.distance_domain.0, self.distance_domain.1);
+        let (d_min, d_max) = self.distance_domain;
+        let mut d = inputs.distance.clamp(d_min, d_max);
+        if self.far_field_turning {
+            let off_axis = (inputs.bearing.abs() / std::f64::consts::FRAC_PI_3).min(1.0);
+            d = d.min(d_max - (d_max - self.large_centre) * off_axis);
+        }
         let phi = inputs
             .bearing
             .clamp(self.bearing_domain.0, self.bearing_domain.1);

@@ -90,6 +90,9 @@ pub struct FuzzyConfig {
     pub left_table: RuleTable,
     /// Antecedent t-norm.
     pub t_norm: TNorm,
+    /// Cap the distance input by the bearing beyond the L set, so that a far robot facing
+    /// away from the target turns (our engineering; `false` is the paper's clamp alone).
+    pub far_field_turning: bool,
 }
 
 impl Default for FuzzyConfig {
@@ -107,6 +110,7 @@ impl Default for FuzzyConfig {
             right_table: TABLE_1_RIGHT,
             left_table: TABLE_2_LEFT,
             t_norm: TNorm::Product,
+            far_field_turning: true,
         }
     }
 }
@@ -122,6 +126,9 @@ pub struct SelectionConfig {
     /// Detection margin ξ of the `standard` rule: annoying when Dro ≤ Rc + ξ [m]. 0 is the
     /// paper's literal rule.
     pub detection_margin: Real,
+    /// A new avoidance around the cluster of the last one keeps its direction (SPEC §3's
+    /// ping-pong remedy) instead of applying eq. (9) afresh.
+    pub inherit_direction: bool,
 }
 
 impl Default for SelectionConfig {
@@ -133,6 +140,7 @@ impl Default for SelectionConfig {
             rule: SelectionRule::Proposed,
             safety_margin: 0.01,
             detection_margin: 0.03,
+            inherit_direction: true,
         }
     }
 }

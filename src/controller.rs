@@ -89,6 +89,8 @@ pub struct HybridController {
     wheel_base: Real,
     wheel_speed_max: Real,
     avoidance: Option<Avoidance>,
+    latched: Option<(u32, Direction)>,
+    inherit_direction: bool,
 }
 
 impl HybridController {
@@ -104,6 +106,8 @@ impl HybridController {
             wheel_base: config.robot.wheel_base,
             wheel_speed_max: config.robot.wheel_speed_max,
             avoidance: None,
+            latched: None,
+            inherit_direction: config.selection.inherit_direction,
         }
     }
 
@@ -120,6 +124,7 @@ impl HybridController {
     /// Forgets the active avoidance (a new episode).
     pub fn reset(&mut self) {
         self.avoidance = None;
+        self.latched = None;
     }
 
     /// The limit cycle around `obstacles[index]` with the direction of eq. (8)–(9).
@@ -160,7 +165,7 @@ impl HybridController {
         dt: Real,
     ) -> ControlOutput {
         if self.kind == ControllerKind::Hybrid {
-            self.update_selection(pose.position(), target, obstacles);
+            self.update_selection(pose, target, obstacles);
         }
         match self.avoidance.as_mut() {
             None => ControlOutput {
@@ -202,15 +207,31 @@ impl HybridController {
         }
     }
 
-    /// Action selection (§3.2): keep, switch or end the avoidance.
-    fn update_selection(&mut self, robot: Vec2, target: Vec2, obstacles: &ObstacleSet) {
-        match obstacles.select(self.rule, robot, target) {
+    /// Action selection (§3.2): keep, switch or end the avoidance. A new avoidance takes the
+    /// direction of eq. (8)–(9), unless the last one was around the same cluster of
+    /// overlapping circles: then it inherits that direction.
+    // NOTE: inheriting is the "ping-pong" remedy of SPEC §3: passing from one circle of a
+    // cluster to the next in the same direction follows the cluster's outer boundary, where
+    // eq. (9) per obstacle can send the robot back and forth between two of them.
+    fn update_selection(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet) {
+        let robot = pose.position();
+        let heading = Vec2::new(pose.heading.cos(), pose.heading.sin());
+        let active = self.avoidance.map(|a| a.obstacle);
+        match obstacles.select(self.rule, robot, heading, target, active) {
             None => self.avoidance = None,
             Some(chosen) => {
-                if self.avoidance.is_some_and(|a| a.obstacle == chosen.index) {
+                if active == Some(chosen.index) {
                     return;
                 }
-                let cycle = self.limit_cycle_for(obstacles, chosen.index, robot, target);
+                let mut cycle = self.limit_cycle_for(obstacles, chosen.index, robot, target);
+                let cluster = obstacles.cluster(chosen.index);
+                if let Some((latched_cluster, direction)) = self.latched
+                    && latched_cluster == cluster
+                    && self.inherit_direction
+                {
+                    cycle.direction = direction;
+                }
+                self.latched = Some((cluster, cycle.direction));
                 self.start_avoidance(chosen.index, cycle, robot);
             }
         }

@@ -152,11 +152,13 @@ pub fn run_loop<P: Plant>(
 ) -> EpisodeResult {
     let c = &settings.config;
     let rr = c.robot.body_radius;
+    let target = map.target.to_vec();
     let obstacles = ObstacleSet::new(
         &map.obstacles,
         rr,
         c.selection.safety_margin,
         c.selection.detection_margin,
+        target,
     );
     let mut controller = HybridController::new(c, settings.controller);
     let mut certificate = Certificate::new(
@@ -165,7 +167,6 @@ pub fn run_loop<P: Plant>(
         c.selection.safety_margin,
         map.start.position(),
     );
-    let target = map.target.to_vec();
     let dt = plant.time_step();
     let max_steps = (c.episode.time_limit / dt).ceil() as usize;
     let stuck_steps = ((c.episode.stuck_window / dt).round() as usize).max(1);

@@ -42,6 +42,7 @@ pub use map::Map;
 pub mod clutter;
 pub mod plot;
 pub mod report;
+pub mod spatial_grid;
 pub mod stress;
 pub mod surface;
 pub mod trace;
