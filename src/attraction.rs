@@ -20,10 +20,7 @@ impl TargetInputs {
     pub fn new(pose: Pose, target: Vec2) -> Self {
         let dx = target.x - pose.x;
         let dy = target.y - pose.y;
-        Self {
-            distance: dx.hypot(dy),
-            bearing: wrap_angle(dy.atan2(dx) - pose.heading),
-        }
+        Self { distance: dx.hypot(dy), bearing: wrap_angle(dy.atan2(dx) - pose.heading) }
     }
 }
 
@@ -73,12 +70,8 @@ impl AttractionController {
             let off_axis = (inputs.bearing.abs() / std::f64::consts::FRAC_PI_3).min(1.0);
             d = d.min(d_max - (d_max - self.large_centre) * off_axis);
         }
-        let phi = inputs
-            .bearing
-            .clamp(self.bearing_domain.0, self.bearing_domain.1);
-        self.inference
-            .evaluate(d, phi)
-            .saturate(self.wheel_speed_max)
+        let phi = inputs.bearing.clamp(self.bearing_domain.0, self.bearing_domain.1);
+        self.inference.evaluate(d, phi).saturate(self.wheel_speed_max)
     }
 
     /// Wheel speeds that steer the robot at `pose` to `target`.

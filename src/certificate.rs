@@ -81,21 +81,12 @@ pub struct Certificate {
 fn closest_on_segment(p0: Vec2, p1: Vec2, c: Vec2) -> Real {
     let d = p1 - p0;
     let len2 = d.norm_squared();
-    if len2 == 0.0 {
-        0.0
-    } else {
-        ((c - p0).dot(&d) / len2).clamp(0.0, 1.0)
-    }
+    if len2 == 0.0 { 0.0 } else { ((c - p0).dot(&d) / len2).clamp(0.0, 1.0) }
 }
 
 impl Certificate {
     /// Builds the BVH over `obstacles` and starts the run at `start` (time 0).
-    pub fn new(
-        obstacles: &[Obstacle],
-        body_radius: Real,
-        safety_margin: Real,
-        start: Vec2,
-    ) -> Self {
+    pub fn new(obstacles: &[Obstacle], body_radius: Real, safety_margin: Real, start: Vec2) -> Self {
         let aabbs: Vec<Aabb> = obstacles
             .iter()
             .map(|o| {
@@ -134,8 +125,7 @@ impl Certificate {
         let obstacle = Ball::new(o.radius);
         let pos1 = GlamPose::from_translation(to_glam(p));
         let pos2 = GlamPose::from_translation(to_glam(o.centre()));
-        let separation =
-            query::distance(&pos1, &robot, &pos2, &obstacle).map_or(Real::NAN, |d| d.distance);
+        let separation = query::distance(&pos1, &robot, &pos2, &obstacle).map_or(Real::NAN, |d| d.distance);
         if separation > 0.0 {
             return separation;
         }
@@ -254,12 +244,7 @@ impl Certificate {
     fn mark_collision(&mut self, time: Real, obstacle: usize, at: Vec2) {
         self.report.verdict = Verdict::Collision;
         if self.report.contact.is_none() {
-            self.report.contact = Some(Contact {
-                time,
-                obstacle,
-                x: at.x,
-                y: at.y,
-            });
+            self.report.contact = Some(Contact { time, obstacle, x: at.x, y: at.y });
         }
     }
 

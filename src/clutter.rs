@@ -67,9 +67,7 @@ impl ClutterSpec {
 
 /// The area could not hold the obstacles under the density's rule.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error(
-    "could place only {placed} of {wanted} {density} obstacles (seed {seed}): the area is too crowded"
-)]
+#[error("could place only {placed} of {wanted} {density} obstacles (seed {seed}): the area is too crowded")]
 pub struct CrowdedError {
     /// Obstacles placed.
     pub placed: usize,
@@ -103,10 +101,7 @@ pub fn generate(seed: u64, spec: &ClutterSpec) -> Result<Map, CrowdedError> {
         uniform(&mut rng, 0.05, 0.15) * s,
         uniform(&mut rng, -1.0, 1.0) * std::f64::consts::PI,
     );
-    let target = Point {
-        x: uniform(&mut rng, 0.85, 0.95) * s,
-        y: uniform(&mut rng, 0.85, 0.95) * s,
-    };
+    let target = Point { x: uniform(&mut rng, 0.85, 0.95) * s, y: uniform(&mut rng, 0.85, 0.95) * s };
     let (p_start, p_target) = (start.position(), target.to_vec());
     let (rr, delta) = (spec.body_radius, spec.safety_margin);
     let mut obstacles: Vec<Obstacle> = Vec::with_capacity(spec.obstacles);
@@ -124,35 +119,14 @@ pub fn generate(seed: u64, spec: &ClutterSpec) -> Result<Map, CrowdedError> {
         let radius = uniform(&mut rng, spec.min_radius, spec.max_radius);
         let centre = Vec2::new(uniform(&mut rng, 0.0, s), uniform(&mut rng, 0.0, s));
         let candidate = Obstacle::new(centre.x, centre.y, radius);
-        if fits(
-            &candidate,
-            &obstacles,
-            p_start,
-            p_target,
-            rr,
-            delta,
-            spec.density,
-        ) {
+        if fits(&candidate, &obstacles, p_start, p_target, rr, delta, spec.density) {
             obstacles.push(candidate);
         }
     }
-    Ok(Map {
-        name: Some(format!("clutter-{}-{}", spec.density.label(), seed)),
-        start,
-        target,
-        obstacles,
-    })
+    Ok(Map { name: Some(format!("clutter-{}-{}", spec.density.label(), seed)), start, target, obstacles })
 }
 
-fn fits(
-    o: &Obstacle,
-    placed: &[Obstacle],
-    start: Vec2,
-    target: Vec2,
-    rr: Real,
-    delta: Real,
-    density: Density,
-) -> bool {
+fn fits(o: &Obstacle, placed: &[Obstacle], start: Vec2, target: Vec2, rr: Real, delta: Real, density: Density) -> bool {
     let rc = o.convergence_radius(rr, delta);
     let to_start = (start - o.centre()).norm();
     let to_target = (target - o.centre()).norm();
@@ -160,18 +134,14 @@ fn fits(
         Density::Sparse => {
             to_start > rc + rr
                 && to_target > rc
-                && placed.iter().all(|p| {
-                    (p.centre() - o.centre()).norm() > rc + p.convergence_radius(rr, delta)
-                })
+                && placed.iter().all(|p| (p.centre() - o.centre()).norm() > rc + p.convergence_radius(rr, delta))
         }
         Density::Dense => {
             // NOTE: the start keeps δ of clearance so that the first step is not a contact,
             // and the target stays outside the body so that it can be reached.
             to_start > rr + o.radius + delta
                 && to_target > o.radius + rr
-                && placed
-                    .iter()
-                    .all(|p| (p.centre() - o.centre()).norm() > o.radius + p.radius)
+                && placed.iter().all(|p| (p.centre() - o.centre()).norm() > o.radius + p.radius)
         }
     }
 }

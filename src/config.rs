@@ -50,13 +50,7 @@ pub struct RobotConfig {
 impl Default for RobotConfig {
     fn default() -> Self {
         // NOTE: Khepera II datasheet values; published figures differ by a few mm.
-        Self {
-            body_radius: 0.035,
-            wheel_base: 0.053,
-            wheel_radius: 0.008,
-            wheel_speed_max: 0.30,
-            nav_speed: 0.20,
-        }
+        Self { body_radius: 0.035, wheel_base: 0.053, wheel_radius: 0.008, wheel_speed_max: 0.30, nav_speed: 0.20 }
     }
 }
 
@@ -102,9 +96,7 @@ impl Default for FuzzyConfig {
         Self {
             distance_centres: [0.0, 0.175, 0.35, 0.525, 0.70],
             distance_sigma: sigma_for_spacing(0.175),
-            angle_centres: [
-                -FRAC_PI_2, -FRAC_PI_3, -FRAC_PI_6, 0.0, FRAC_PI_6, FRAC_PI_3, FRAC_PI_2,
-            ],
+            angle_centres: [-FRAC_PI_2, -FRAC_PI_3, -FRAC_PI_6, 0.0, FRAC_PI_6, FRAC_PI_3, FRAC_PI_2],
             angle_sigma: sigma_for_spacing(FRAC_PI_6),
             levels: [0.0, 0.25, 0.5, 0.75, 1.0],
             right_table: TABLE_1_RIGHT,
@@ -116,7 +108,7 @@ impl Default for FuzzyConfig {
 }
 
 /// Action selection (SPEC §3).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SelectionConfig {
     /// Which obstacles are annoying: `Proposed` (D ≤ Rc) or `Standard` (Dro ≤ Rc).
@@ -129,6 +121,13 @@ pub struct SelectionConfig {
     /// A new avoidance around the cluster of the last one keeps its direction (SPEC §3's
     /// ping-pong remedy) instead of applying eq. (9) afresh.
     pub inherit_direction: bool,
+    /// Reverse the avoidance direction after this long without 1 cm of progress towards the
+    /// target [s] (SPEC §3's endless orbiting); `None` never reverses.
+    pub reverse_after: Option<Real>,
+    /// Clearance floor ε of the CBF speed limit [m]; `None` disables the filter.
+    pub safety_floor: Option<Real>,
+    /// Rate α of the CBF speed limit [1/s]: clearance may shrink at most at α·(c − ε).
+    pub safety_rate: Real,
 }
 
 impl Default for SelectionConfig {
@@ -141,6 +140,9 @@ impl Default for SelectionConfig {
             safety_margin: 0.01,
             detection_margin: 0.03,
             inherit_direction: true,
+            reverse_after: Some(12.0),
+            safety_floor: Some(0.0005),
+            safety_rate: 5.0,
         }
     }
 }
@@ -157,10 +159,7 @@ pub struct LimitCycleConfig {
 
 impl Default for LimitCycleConfig {
     fn default() -> Self {
-        Self {
-            cruise_speed: 0.10,
-            omega0: None,
-        }
+        Self { cruise_speed: 0.10, omega0: None }
     }
 }
 
@@ -268,30 +267,18 @@ impl Default for EpisodeConfig {
 }
 
 fn positive(field: &'static str, value: Real) -> Result<(), ConfigError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(ConfigError::NotPositive { field, value })
-    }
+    if value.is_finite() && value > 0.0 { Ok(()) } else { Err(ConfigError::NotPositive { field, value }) }
 }
 
 fn finite(field: &'static str, value: Real) -> Result<(), ConfigError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(ConfigError::NotFinite { field, value })
-    }
+    if value.is_finite() { Ok(()) } else { Err(ConfigError::NotFinite { field, value }) }
 }
 
 fn increasing<const N: usize>(field: &'static str, centres: &[Real; N]) -> Result<(), ConfigError> {
     for &c in centres {
         finite(field, c)?;
     }
-    if centres.windows(2).all(|w| w[0] < w[1]) {
-        Ok(())
-    } else {
-        Err(ConfigError::EmptyDomain { field })
-    }
+    if centres.windows(2).all(|w| w[0] < w[1]) { Ok(()) } else { Err(ConfigError::EmptyDomain { field }) }
 }
 
 impl Config {
@@ -315,12 +302,13 @@ impl Config {
         positive("selection.safety_margin", s.safety_margin)?;
         finite("selection.detection_margin", s.detection_margin)?;
         if s.detection_margin < 0.0 {
-            return Err(ConfigError::Inconsistent(
-                "selection.detection_margin must be >= 0",
-            ));
+            return Err(ConfigError::Inconsistent("selection.detection_margin must be >= 0"));
         }
         let lc = &self.limit_cycle;
         positive("limit_cycle.cruise_speed", lc.cruise_speed)?;
+        if let Some(after) = s.reverse_after {
+            positive("selection.reverse_after", after)?;
+        }
         if let Some(omega0) = lc.omega0 {
             positive("limit_cycle.omega0", omega0)?;
         }
@@ -342,9 +330,7 @@ impl Config {
         positive("episode.stuck_window", e.stuck_window)?;
         finite("episode.stuck_progress", e.stuck_progress)?;
         if p.time_step > e.time_limit {
-            return Err(ConfigError::Inconsistent(
-                "plant.time_step is longer than episode.time_limit",
-            ));
+            return Err(ConfigError::Inconsistent("plant.time_step is longer than episode.time_limit"));
         }
         Ok(())
     }
@@ -352,12 +338,7 @@ impl Config {
     /// Parses RON text (`origin` names the file in messages) and validates it.
     pub fn from_ron_str(text: &str, origin: &str) -> Result<Self, crate::error::LoadError> {
         let config: Config = crate::error::parse_ron(text, origin)?;
-        config
-            .validate()
-            .map_err(|source| crate::error::LoadError::Config {
-                origin: origin.to_owned(),
-                source,
-            })?;
+        config.validate().map_err(|source| crate::error::LoadError::Config { origin: origin.to_owned(), source })?;
         Ok(config)
     }
 

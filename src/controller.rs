@@ -91,6 +91,43 @@ pub struct HybridController {
     avoidance: Option<Avoidance>,
     latched: Option<(u32, Direction)>,
     inherit_direction: bool,
+    progress: Progress,
+}
+
+/// Progress towards the target during avoidance: the best distance and the time since it
+/// last improved by `min_gain`.
+#[derive(Debug, Clone, Copy)]
+struct Progress {
+    best: Real,
+    since: Real,
+    after: Option<Real>,
+    min_gain: Real,
+}
+
+impl Progress {
+    fn reset(&mut self, robot: Vec2, target: Vec2) {
+        self.best = (target - robot).norm();
+        self.since = 0.0;
+    }
+
+    /// Whether the robot has gained less than `min_gain` for `after` seconds (then restarts).
+    fn stalled(&mut self, robot: Vec2, target: Vec2, dt: Real) -> bool {
+        let d = (target - robot).norm();
+        if d < self.best - self.min_gain {
+            self.best = d;
+            self.since = 0.0;
+            return false;
+        }
+        self.since += dt;
+        match self.after {
+            Some(after) if self.since >= after => {
+                self.best = self.best.min(d);
+                self.since = 0.0;
+                true
+            }
+            _ => false,
+        }
+    }
 }
 
 impl HybridController {
@@ -108,6 +145,12 @@ impl HybridController {
             avoidance: None,
             latched: None,
             inherit_direction: config.selection.inherit_direction,
+            progress: Progress {
+                best: Real::INFINITY,
+                since: 0.0,
+                after: config.selection.reverse_after,
+                min_gain: 0.01,
+            },
         }
     }
 
@@ -125,16 +168,12 @@ impl HybridController {
     pub fn reset(&mut self) {
         self.avoidance = None;
         self.latched = None;
+        self.progress.best = Real::INFINITY;
+        self.progress.since = 0.0;
     }
 
     /// The limit cycle around `obstacles[index]` with the direction of eq. (8)–(9).
-    pub fn limit_cycle_for(
-        &self,
-        obstacles: &ObstacleSet,
-        index: usize,
-        robot: Vec2,
-        target: Vec2,
-    ) -> LimitCycle {
+    pub fn limit_cycle_for(&self, obstacles: &ObstacleSet, index: usize, robot: Vec2, target: Vec2) -> LimitCycle {
         let centre = obstacles.obstacles()[index].centre();
         let radius = obstacles.convergence_radius(index);
         LimitCycle {
@@ -148,25 +187,25 @@ impl HybridController {
 
     /// Starts tracking `cycle` with the virtual target at `virtual_target`.
     pub fn start_avoidance(&mut self, obstacle: usize, cycle: LimitCycle, virtual_target: Vec2) {
-        self.avoidance = Some(Avoidance {
-            obstacle,
-            cycle,
-            virtual_target,
-        });
+        self.avoidance = Some(Avoidance { obstacle, cycle, virtual_target });
     }
 
     /// One control step: robot at `pose`, heading for `target` among `obstacles`; `dt` is
     /// the time until the next step (the virtual target advances by it).
-    pub fn step(
-        &mut self,
-        pose: Pose,
-        target: Vec2,
-        obstacles: &ObstacleSet,
-        dt: Real,
-    ) -> ControlOutput {
-        if self.kind == ControllerKind::Hybrid {
-            self.update_selection(pose, target, obstacles);
+    pub fn step(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) -> ControlOutput {
+        if self.kind == ControllerKind::Fuzzy {
+            return self.behaviour_step(pose, target, dt);
         }
+        self.update_selection(pose, target, obstacles, dt);
+        let mut output = self.behaviour_step(pose, target, dt);
+        if let Some(filter) = obstacles.safety_filter() {
+            output.wheels = filter.apply(pose, output.wheels);
+        }
+        output
+    }
+
+    /// The active behaviour's command (attraction, or limit cycle + sliding mode).
+    fn behaviour_step(&mut self, pose: Pose, target: Vec2, dt: Real) -> ControlOutput {
         match self.avoidance.as_mut() {
             None => ControlOutput {
                 wheels: self.attraction.command(pose, target),
@@ -182,22 +221,13 @@ impl HybridController {
                 // scaled by g = max(cos αe, 0), so it waits while the robot faces away from it
                 // (when avoidance starts behind the robot) instead of running off and leaving a
                 // tracking error larger than δ. On the sliding surface αe ≈ −γ is small, g ≈ 1.
-                let gate = if self.gains.heading_gate {
-                    error.alpha_e.cos().max(0.0)
-                } else {
-                    1.0
-                };
+                let gate = if self.gains.heading_gate { error.alpha_e.cos().max(0.0) } else { 1.0 };
                 let reference = reference.scaled(gate);
-                let scale = if self.gains.dimensionless_surface {
-                    active.cycle.surface_scale()
-                } else {
-                    1.0
-                };
+                let scale = if self.gains.dimensionless_surface { active.cycle.surface_scale() } else { 1.0 };
                 let (v, w) = sliding_mode_law(error, &reference, &self.gains, scale);
                 active.virtual_target = active.cycle.advance(active.virtual_target, dt * gate);
                 ControlOutput {
-                    wheels: WheelSpeeds::from_unicycle(v, w, self.wheel_base)
-                        .saturate(self.wheel_speed_max),
+                    wheels: WheelSpeeds::from_unicycle(v, w, self.wheel_base).saturate(self.wheel_speed_max),
                     mode: Mode::Avoidance,
                     obstacle: Some(active.obstacle),
                     direction: Some(active.cycle.direction),
@@ -213,16 +243,29 @@ impl HybridController {
     // NOTE: inheriting is the "ping-pong" remedy of SPEC §3: passing from one circle of a
     // cluster to the next in the same direction follows the cluster's outer boundary, where
     // eq. (9) per obstacle can send the robot back and forth between two of them.
-    fn update_selection(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet) {
+    fn update_selection(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) {
         let robot = pose.position();
         let heading = Vec2::new(pose.heading.cos(), pose.heading.sin());
         let active = self.avoidance.map(|a| a.obstacle);
         match obstacles.select(self.rule, robot, heading, target, active) {
-            None => self.avoidance = None,
-            Some(chosen) => {
-                if active == Some(chosen.index) {
-                    return;
+            None => {
+                self.avoidance = None;
+                self.progress.reset(robot, target);
+            }
+            Some(chosen) if active == Some(chosen.index) => {
+                if self.progress.stalled(robot, target, dt)
+                    && let Some(current) = self.avoidance
+                {
+                    // NOTE: SPEC §3's endless-orbiting case: no progress towards the target for
+                    // `reverse_after` seconds of avoidance (a dead end between circles) turns
+                    // the robot round the other way; the cluster keeps the new direction.
+                    let mut cycle = current.cycle;
+                    cycle.direction = cycle.direction.reversed();
+                    self.latched = Some((obstacles.cluster(chosen.index), cycle.direction));
+                    self.start_avoidance(chosen.index, cycle, robot);
                 }
+            }
+            Some(chosen) => {
                 let mut cycle = self.limit_cycle_for(obstacles, chosen.index, robot, target);
                 let cluster = obstacles.cluster(chosen.index);
                 if let Some((latched_cluster, direction)) = self.latched

@@ -7,6 +7,7 @@ use crate::controller::{ControlOutput, ControllerKind, HybridController, Mode};
 use crate::map::Map;
 use crate::math::{Pose, Real};
 use crate::plant::{KinematicPlant, Plant, RapierPlant};
+use crate::safety_filter::SafetyFilter;
 use serde::Serialize;
 use std::time::Instant;
 
@@ -108,28 +109,16 @@ pub struct RunSettings {
 
 impl RunSettings {
     /// Settings from a config with the selection rule overridden when `rule` is given.
-    pub fn new(
-        mut config: Config,
-        rule: Option<SelectionRule>,
-        controller: ControllerKind,
-    ) -> Self {
+    pub fn new(mut config: Config, rule: Option<SelectionRule>, controller: ControllerKind) -> Self {
         if let Some(rule) = rule {
             config.selection.rule = rule;
         }
-        Self {
-            config,
-            controller,
-            plant: PlantKind::Rapier,
-        }
+        Self { config, controller, plant: PlantKind::Rapier }
     }
 }
 
 /// Runs `map` to its end and returns the metrics; `observe` sees every step.
-pub fn run_map(
-    map: &Map,
-    settings: &RunSettings,
-    observe: impl FnMut(&StepRecord),
-) -> EpisodeResult {
+pub fn run_map(map: &Map, settings: &RunSettings, observe: impl FnMut(&StepRecord)) -> EpisodeResult {
     let c = &settings.config;
     match settings.plant {
         PlantKind::Rapier => {
@@ -153,20 +142,20 @@ pub fn run_loop<P: Plant>(
     let c = &settings.config;
     let rr = c.robot.body_radius;
     let target = map.target.to_vec();
-    let obstacles = ObstacleSet::new(
-        &map.obstacles,
-        rr,
-        c.selection.safety_margin,
-        c.selection.detection_margin,
-        target,
-    );
+    let mut obstacles = ObstacleSet::new(&map.obstacles, rr, &c.selection, target);
+    if let Some(floor) = c.selection.safety_floor {
+        let filter = SafetyFilter::new(
+            &map.obstacles,
+            rr,
+            floor,
+            c.selection.safety_rate,
+            c.robot.wheel_base,
+            c.robot.wheel_speed_max,
+        );
+        obstacles = obstacles.with_safety_filter(filter);
+    }
     let mut controller = HybridController::new(c, settings.controller);
-    let mut certificate = Certificate::new(
-        &map.obstacles,
-        rr,
-        c.selection.safety_margin,
-        map.start.position(),
-    );
+    let mut certificate = Certificate::new(&map.obstacles, rr, c.selection.safety_margin, map.start.position());
     let dt = plant.time_step();
     let max_steps = (c.episode.time_limit / dt).ceil() as usize;
     let stuck_steps = ((c.episode.stuck_window / dt).round() as usize).max(1);
@@ -206,10 +195,9 @@ pub fn run_loop<P: Plant>(
             if prev.mode != control.mode {
                 switches += 1;
             }
-            let accel = (control.wheels.right - prev.wheels.right)
-                .abs()
-                .max((control.wheels.left - prev.wheels.left).abs())
-                / dt;
+            let accel =
+                (control.wheels.right - prev.wheels.right).abs().max((control.wheels.left - prev.wheels.left).abs())
+                    / dt;
             max_accel = max_accel.max(accel);
         }
         if control.mode == Mode::Avoidance && last.is_none_or(|p| p.obstacle != control.obstacle) {
@@ -227,12 +215,7 @@ pub fn run_loop<P: Plant>(
         if plant.in_contact() {
             certificate.note_plant_contact(time, next.position());
         }
-        observe(&StepRecord {
-            time: time - dt,
-            pose,
-            control,
-            clearance,
-        });
+        observe(&StepRecord { time: time - dt, pose, control, clearance });
         last = Some(control);
         pose = next;
     };
@@ -248,11 +231,7 @@ pub fn run_loop<P: Plant>(
         mode_switches: switches,
         max_wheel_accel: max_accel,
         max_tracking_error_m: max_tracking,
-        controller_step_ns: if steps > 0 {
-            controller_ns as Real / steps as Real
-        } else {
-            0.0
-        },
+        controller_step_ns: if steps > 0 { controller_ns as Real / steps as Real } else { 0.0 },
         certificate: *certificate.report(),
     }
 }

@@ -55,9 +55,7 @@ pub enum MapError {
         radius: Real,
     },
     /// The target point lies inside an obstacle.
-    #[error(
-        "the target ({x}, {y}) lies inside obstacle {index} (centre ({ox}, {oy}), radius {radius})"
-    )]
+    #[error("the target ({x}, {y}) lies inside obstacle {index} (centre ({ox}, {oy}), radius {radius})")]
     TargetInsideObstacle {
         /// Target x.
         x: Real,
@@ -126,20 +124,12 @@ pub enum LoadError {
 /// Reads a file as UTF-8 text; binary content is a [`LoadError::Syntax`] at the first bad byte.
 pub fn read_text(path: &std::path::Path) -> Result<String, LoadError> {
     let origin = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| LoadError::Io {
-        path: origin.clone(),
-        source,
-    })?;
+    let bytes = std::fs::read(path).map_err(|source| LoadError::Io { path: origin.clone(), source })?;
     String::from_utf8(bytes).map_err(|e| {
         let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let line = valid.iter().filter(|&&b| b == b'\n').count() + 1;
         let column = valid.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
-        LoadError::Syntax {
-            origin,
-            line,
-            column,
-            message: "not UTF-8 text (is this a binary file?)".into(),
-        }
+        LoadError::Syntax { origin, line, column, message: "not UTF-8 text (is this a binary file?)".into() }
     })
 }
 

@@ -22,6 +22,14 @@ impl Direction {
         }
     }
 
+    /// The other direction.
+    pub fn reversed(self) -> Self {
+        match self {
+            Direction::Clockwise => Direction::CounterClockwise,
+            Direction::CounterClockwise => Direction::Clockwise,
+        }
+    }
+
     /// `"cw"` or `"ccw"`.
     pub fn label(self) -> &'static str {
         match self {
@@ -53,11 +61,7 @@ pub fn obstacle_frame(robot: Vec2, centre: Vec2, target: Vec2) -> Vec2 {
 /// assert_eq!(d, Direction::Clockwise);
 /// ```
 pub fn choose_direction(robot: Vec2, centre: Vec2, target: Vec2) -> Direction {
-    if obstacle_frame(robot, centre, target).y >= 0.0 {
-        Direction::Clockwise
-    } else {
-        Direction::CounterClockwise
-    }
+    if obstacle_frame(robot, centre, target).y >= 0.0 { Direction::Clockwise } else { Direction::CounterClockwise }
 }
 
 /// The reference the field gives at one point: eq. (10)–(12) plus v̇r.
@@ -121,11 +125,7 @@ impl LimitCycle {
     pub fn capped_field(&self, p: Vec2) -> Vec2 {
         let f = self.field(p);
         let speed = f.norm();
-        if speed > self.speed_cap {
-            f * (self.speed_cap / speed)
-        } else {
-            f
-        }
+        if speed > self.speed_cap { f * (self.speed_cap / speed) } else { f }
     }
 
     /// The reference at `p`: eq. (10)–(12) on the capped field, with wr = α̇r and v̇r taken
@@ -136,20 +136,10 @@ impl LimitCycle {
         let f = self.field(p);
         let raw_speed = f.norm();
         let capped = raw_speed > self.speed_cap;
-        let velocity = if capped {
-            f * (self.speed_cap / raw_speed)
-        } else {
-            f
-        };
+        let velocity = if capped { f * (self.speed_cap / raw_speed) } else { f };
         let speed = velocity.norm();
         if raw_speed < 1e-12 {
-            return Reference {
-                velocity,
-                speed,
-                heading: 0.0,
-                turn_rate: 0.0,
-                accel: 0.0,
-            };
+            return Reference { velocity, speed, heading: 0.0, turn_rate: 0.0, accel: 0.0 };
         }
         let q = (p - self.centre) / self.radius;
         let k = 1.0 - q.norm_squared();
@@ -157,19 +147,10 @@ impl LimitCycle {
         let j12 = a - 2.0 * q.x * q.y;
         let j21 = -a - 2.0 * q.x * q.y;
         let j22 = k - 2.0 * q.y * q.y;
-        let df = Vec2::new(
-            j11 * velocity.x + j12 * velocity.y,
-            j21 * velocity.x + j22 * velocity.y,
-        ) * self.omega0;
+        let df = Vec2::new(j11 * velocity.x + j12 * velocity.y, j21 * velocity.x + j22 * velocity.y) * self.omega0;
         let turn_rate = cross(f, df) / (raw_speed * raw_speed);
         let accel = if capped { 0.0 } else { f.dot(&df) / raw_speed };
-        Reference {
-            velocity,
-            speed,
-            heading: f.y.atan2(f.x),
-            turn_rate,
-            accel,
-        }
+        Reference { velocity, speed, heading: f.y.atan2(f.x), turn_rate, accel }
     }
 
     /// κ = 1/(ω0·Rc²) [s/m²]: the scale that makes the sliding surface γ = arctan(κ·vr·ye)

@@ -59,9 +59,7 @@ pub(crate) fn finite<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Real,
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(D::Error::custom(format!(
-            "expected a finite number, found {value}"
-        )))
+        Err(D::Error::custom(format!("expected a finite number, found {value}")))
     }
 }
 
@@ -71,9 +69,7 @@ pub(crate) fn positive<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Rea
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(D::Error::custom(format!(
-            "radius must be a finite number > 0, found {value}"
-        )))
+        Err(D::Error::custom(format!("radius must be a finite number > 0, found {value}")))
     }
 }
 
@@ -82,34 +78,17 @@ impl Map {
     /// target point lie outside every obstacle; the obstacle count is bounded.
     pub fn validate(&self, body_radius: Real) -> Result<(), MapError> {
         if self.obstacles.len() > MAX_OBSTACLES {
-            return Err(MapError::TooManyObstacles {
-                count: self.obstacles.len(),
-                max: MAX_OBSTACLES,
-            });
+            return Err(MapError::TooManyObstacles { count: self.obstacles.len(), max: MAX_OBSTACLES });
         }
         let start = self.start.position();
         let target = self.target.to_vec();
         for (index, o) in self.obstacles.iter().enumerate() {
             let (ox, oy, radius) = (o.x, o.y, o.radius);
             if (start - o.centre()).norm() <= body_radius + o.radius {
-                return Err(MapError::StartInsideObstacle {
-                    x: start.x,
-                    y: start.y,
-                    index,
-                    ox,
-                    oy,
-                    radius,
-                });
+                return Err(MapError::StartInsideObstacle { x: start.x, y: start.y, index, ox, oy, radius });
             }
             if (target - o.centre()).norm() <= o.radius {
-                return Err(MapError::TargetInsideObstacle {
-                    x: target.x,
-                    y: target.y,
-                    index,
-                    ox,
-                    oy,
-                    radius,
-                });
+                return Err(MapError::TargetInsideObstacle { x: target.x, y: target.y, index, ox, oy, radius });
             }
         }
         Ok(())
@@ -118,10 +97,7 @@ impl Map {
     /// Parses RON text (`origin` names the file in messages) and validates it.
     pub fn from_ron_str(text: &str, origin: &str, body_radius: Real) -> Result<Self, LoadError> {
         let map: Map = parse_ron(text, origin)?;
-        map.validate(body_radius).map_err(|source| LoadError::Map {
-            origin: origin.to_owned(),
-            source,
-        })?;
+        map.validate(body_radius).map_err(|source| LoadError::Map { origin: origin.to_owned(), source })?;
         Ok(map)
     }
 
@@ -133,9 +109,7 @@ impl Map {
 
     /// The map as pretty RON, in the schema above.
     pub fn to_ron_string(&self) -> Result<String, ron::Error> {
-        let pretty = ron::ser::PrettyConfig::default()
-            .depth_limit(2)
-            .struct_names(false);
+        let pretty = ron::ser::PrettyConfig::default().depth_limit(2).struct_names(false);
         ron::ser::to_string_pretty(self, pretty)
     }
 

@@ -25,11 +25,7 @@ pub fn wrap_angle(angle: Real) -> Real {
         return angle;
     }
     let wrapped = (angle + PI).rem_euclid(TAU) - PI;
-    if wrapped <= -PI {
-        wrapped + TAU
-    } else {
-        wrapped
-    }
+    if wrapped <= -PI { wrapped + TAU } else { wrapped }
 }
 
 /// Robot pose p = (x, y, α) of eq. (1): position [m] and heading α [rad].

@@ -45,22 +45,11 @@ pub fn plot_run(
         xs.push(r.pose.x);
         ys.push(r.pose.y);
     }
-    let (x0, x1) = xs
-        .iter()
-        .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), &x| {
-            (a.min(x), b.max(x))
-        });
-    let (y0, y1) = ys
-        .iter()
-        .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), &y| {
-            (a.min(y), b.max(y))
-        });
+    let (x0, x1) = xs.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let (y0, y1) = ys.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), &y| (a.min(y), b.max(y)));
     let span = (x1 - x0).max(y1 - y0).max(1e-3) * 1.08;
     let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
-    let (xr, yr) = (
-        (cx - span / 2.0)..(cx + span / 2.0),
-        (cy - span / 2.0)..(cy + span / 2.0),
-    );
+    let (xr, yr) = ((cx - span / 2.0)..(cx + span / 2.0), (cy - span / 2.0)..(cy + span / 2.0));
 
     let mut svg = String::new();
     {
@@ -73,12 +62,7 @@ pub fn plot_run(
             .y_label_area_size(48)
             .build_cartesian_2d(xr, yr)
             .map_err(err)?;
-        chart
-            .configure_mesh()
-            .x_desc("x [m]")
-            .y_desc("y [m]")
-            .draw()
-            .map_err(err)?;
+        chart.configure_mesh().x_desc("x [m]").y_desc("y [m]").draw().map_err(err)?;
         for o in &map.obstacles {
             let rc = o.convergence_radius(body_radius, safety_margin);
             chart
@@ -88,10 +72,7 @@ pub fn plot_run(
                 )))
                 .map_err(err)?;
             chart
-                .draw_series(LineSeries::new(
-                    circle_points(o.x, o.y, rc),
-                    RGBColor(200, 60, 60).stroke_width(1),
-                ))
+                .draw_series(LineSeries::new(circle_points(o.x, o.y, rc), RGBColor(200, 60, 60).stroke_width(1)))
                 .map_err(err)?;
         }
         let mut segment: Vec<(Real, Real)> = Vec::new();
@@ -103,12 +84,7 @@ pub fn plot_run(
         for r in records {
             if Some(r.control.mode) != mode {
                 segment.push((r.pose.x, r.pose.y));
-                chart
-                    .draw_series(LineSeries::new(
-                        segment.drain(..),
-                        colour(mode).stroke_width(2),
-                    ))
-                    .map_err(err)?;
+                chart.draw_series(LineSeries::new(segment.drain(..), colour(mode).stroke_width(2))).map_err(err)?;
                 mode = Some(r.control.mode);
             }
             segment.push((r.pose.x, r.pose.y));
@@ -116,22 +92,10 @@ pub fn plot_run(
         if let Some(last) = records.last() {
             segment.push((last.pose.x, last.pose.y));
         }
+        chart.draw_series(LineSeries::new(segment, colour(mode).stroke_width(2))).map_err(err)?;
+        chart.draw_series(std::iter::once(Circle::new((map.start.x, map.start.y), 5, GREEN.filled()))).map_err(err)?;
         chart
-            .draw_series(LineSeries::new(segment, colour(mode).stroke_width(2)))
-            .map_err(err)?;
-        chart
-            .draw_series(std::iter::once(Circle::new(
-                (map.start.x, map.start.y),
-                5,
-                GREEN.filled(),
-            )))
-            .map_err(err)?;
-        chart
-            .draw_series(std::iter::once(Cross::new(
-                (map.target.x, map.target.y),
-                7,
-                BLACK.stroke_width(2),
-            )))
+            .draw_series(std::iter::once(Cross::new((map.target.x, map.target.y), 7, BLACK.stroke_width(2))))
             .map_err(err)?;
         root.present().map_err(err)?;
     }
@@ -139,34 +103,18 @@ pub fn plot_run(
 }
 
 fn heat(v: Real, lo: Real, hi: Real) -> RGBColor {
-    let t = if hi > lo {
-        ((v - lo) / (hi - lo)).clamp(0.0, 1.0)
-    } else {
-        0.5
-    };
-    RGBColor(
-        (255.0 * t) as u8,
-        (80.0 + 100.0 * (1.0 - (2.0 * t - 1.0).abs())) as u8,
-        (255.0 * (1.0 - t)) as u8,
-    )
+    let t = if hi > lo { ((v - lo) / (hi - lo)).clamp(0.0, 1.0) } else { 0.5 };
+    RGBColor((255.0 * t) as u8, (80.0 + 100.0 * (1.0 - (2.0 * t - 1.0).abs())) as u8, (255.0 * (1.0 - t)) as u8)
 }
 
 /// Two heat maps, VR and VL over (d, φ), as SVG; `resolution` is the grid size of `points`.
 pub fn plot_surface(points: &[SurfacePoint], resolution: usize) -> Result<String, PlotError> {
     let n = resolution.max(2);
-    let (d0, d1) = (
-        points.first().map_or(0.0, |p| p.d),
-        points.last().map_or(1.0, |p| p.d),
-    );
-    let (p0, p1) = (
-        points.first().map_or(-1.0, |p| p.phi),
-        points.last().map_or(1.0, |p| p.phi),
-    );
+    let (d0, d1) = (points.first().map_or(0.0, |p| p.d), points.last().map_or(1.0, |p| p.d));
+    let (p0, p1) = (points.first().map_or(-1.0, |p| p.phi), points.last().map_or(1.0, |p| p.phi));
     let (lo, hi) = points
         .iter()
-        .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), p| {
-            (a.min(p.vr.min(p.vl)), b.max(p.vr.max(p.vl)))
-        });
+        .fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), p| (a.min(p.vr.min(p.vl)), b.max(p.vr.max(p.vl))));
     let (hd, hp) = ((d1 - d0) / (n - 1) as Real, (p1 - p0) / (n - 1) as Real);
     let mut svg = String::new();
     {
@@ -175,32 +123,18 @@ pub fn plot_surface(points: &[SurfacePoint], resolution: usize) -> Result<String
         let panels = root.split_evenly((1, 2));
         for (panel, (name, pick)) in panels.iter().zip([("VR [m/s]", 0usize), ("VL [m/s]", 1)]) {
             let mut chart = ChartBuilder::on(panel)
-                .caption(
-                    format!("{name}  (range {lo:.3} .. {hi:.3}, blue → red)"),
-                    ("sans-serif", 16),
-                )
+                .caption(format!("{name}  (range {lo:.3} .. {hi:.3}, blue → red)"), ("sans-serif", 16))
                 .margin(12)
                 .x_label_area_size(36)
                 .y_label_area_size(48)
-                .build_cartesian_2d(
-                    (p0 - hp / 2.0)..(p1 + hp / 2.0),
-                    (d0 - hd / 2.0)..(d1 + hd / 2.0),
-                )
+                .build_cartesian_2d((p0 - hp / 2.0)..(p1 + hp / 2.0), (d0 - hd / 2.0)..(d1 + hd / 2.0))
                 .map_err(err)?;
-            chart
-                .configure_mesh()
-                .x_desc("phi [rad]")
-                .y_desc("d [m]")
-                .draw()
-                .map_err(err)?;
+            chart.configure_mesh().x_desc("phi [rad]").y_desc("d [m]").draw().map_err(err)?;
             chart
                 .draw_series(points.iter().map(|p| {
                     let v = if pick == 0 { p.vr } else { p.vl };
                     Rectangle::new(
-                        [
-                            (p.phi - hp / 2.0, p.d - hd / 2.0),
-                            (p.phi + hp / 2.0, p.d + hd / 2.0),
-                        ],
+                        [(p.phi - hp / 2.0, p.d - hd / 2.0), (p.phi + hp / 2.0, p.d + hd / 2.0)],
                         heat(v, lo, hi).filled(),
                     )
                 }))

@@ -46,12 +46,7 @@ pub struct RunReport<'a> {
 
 impl<'a> RunReport<'a> {
     /// The report of `result` on map `map`.
-    pub fn new(
-        map: &'a str,
-        selection: &'static str,
-        controller: &'static str,
-        result: &EpisodeResult,
-    ) -> Self {
+    pub fn new(map: &'a str, selection: &'static str, controller: &'static str, result: &EpisodeResult) -> Self {
         let c = &result.certificate;
         Self {
             map,
@@ -86,11 +81,7 @@ impl<'a> RunReport<'a> {
             "{}: {} ({}), verdict {}\n  {} / {}: {:.2} s, {} steps, path {:.4} m, final distance {:.4} m\n  min clearance {:.4} m at {:.2} s, {} margin steps, {} avoidance activations, {} mode switches\n  controller step {:.0} ns",
             self.map,
             self.outcome,
-            if self.outcome == "reached" {
-                "target reached"
-            } else {
-                "target not reached"
-            },
+            if self.outcome == "reached" { "target reached" } else { "target not reached" },
             self.verdict,
             self.controller,
             self.selection,

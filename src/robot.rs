@@ -13,27 +13,18 @@ pub struct WheelSpeeds {
 
 impl WheelSpeeds {
     /// Both wheels stopped.
-    pub const STOP: Self = Self {
-        right: 0.0,
-        left: 0.0,
-    };
+    pub const STOP: Self = Self { right: 0.0, left: 0.0 };
 
     /// Wheels from unicycle speeds, eq. (14)–(15): VR = v + L·w/2, VL = v − L·w/2.
     #[inline]
     pub fn from_unicycle(v: Real, w: Real, wheel_base: Real) -> Self {
-        Self {
-            right: v + 0.5 * wheel_base * w,
-            left: v - 0.5 * wheel_base * w,
-        }
+        Self { right: v + 0.5 * wheel_base * w, left: v - 0.5 * wheel_base * w }
     }
 
     /// Unicycle speeds (v, w) of eq. (1): v = (VR + VL)/2, w = (VR − VL)/L.
     #[inline]
     pub fn to_unicycle(self, wheel_base: Real) -> (Real, Real) {
-        (
-            0.5 * (self.right + self.left),
-            (self.right - self.left) / wheel_base,
-        )
+        (0.5 * (self.right + self.left), (self.right - self.left) / wheel_base)
     }
 
     /// Saturates both wheels to ±`max`; when one wheel exceeds the limit both are scaled by
@@ -49,10 +40,7 @@ impl WheelSpeeds {
             return self;
         }
         let scale = max / peak;
-        Self {
-            right: self.right * scale,
-            left: self.left * scale,
-        }
+        Self { right: self.right * scale, left: self.left * scale }
     }
 }
 
@@ -67,10 +55,7 @@ pub fn integrate_kinematics(pose: Pose, wheels: WheelSpeeds, wheel_base: Real, d
     } else {
         let r = v / w;
         let h1 = pose.heading + dtheta;
-        (
-            r * (h1.sin() - pose.heading.sin()),
-            -r * (h1.cos() - pose.heading.cos()),
-        )
+        (r * (h1.sin() - pose.heading.sin()), -r * (h1.cos() - pose.heading.cos()))
     };
     Pose::new(pose.x + dx, pose.y + dy, wrap_angle(pose.heading + dtheta))
 }

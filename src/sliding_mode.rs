@@ -22,11 +22,7 @@ impl TrackingError {
         let (s, c) = pose.heading.sin_cos();
         let dx = reference_position.x - pose.x;
         let dy = reference_position.y - pose.y;
-        Self {
-            x_e: c * dx + s * dy,
-            y_e: -s * dx + c * dy,
-            alpha_e: wrap_angle(reference_heading - pose.heading),
-        }
+        Self { x_e: c * dx + s * dy, y_e: -s * dx + c * dy, alpha_e: wrap_angle(reference_heading - pose.heading) }
     }
 
     /// Position error ‖(xe, ye)‖ [m].
@@ -68,10 +64,7 @@ pub fn sliding_mode_law(
     let dgamma_dye = surface_scale * vr / denom;
     let s1 = e.x_e;
     let s2 = e.alpha_e + gamma;
-    let mut w = r.turn_rate
-        + dgamma_dvr * r.accel
-        + dgamma_dye * vr * e.alpha_e.sin()
-        + gains.k2 * sat(s2, gains.phi2);
+    let mut w = r.turn_rate + dgamma_dvr * r.accel + dgamma_dye * vr * e.alpha_e.sin() + gains.k2 * sat(s2, gains.phi2);
     if gains.exact_angular_law {
         w /= 1.0 + e.x_e * dgamma_dye;
     }

@@ -22,10 +22,7 @@ impl SpatialGrid {
     /// A grid over `centres` with cells of at least `min_cell` (grown if the box would need
     /// more than 4 cells per centre).
     pub fn new(centres: &[Vec2], min_cell: Real) -> Self {
-        let (mut lo, mut hi) = (
-            Vec2::repeat(Real::INFINITY),
-            Vec2::repeat(Real::NEG_INFINITY),
-        );
+        let (mut lo, mut hi) = (Vec2::repeat(Real::INFINITY), Vec2::repeat(Real::NEG_INFINITY));
         for c in centres {
             lo = lo.inf(c);
             hi = hi.sup(c);
@@ -36,8 +33,7 @@ impl SpatialGrid {
         let span = hi - lo;
         let mut cell = min_cell.max(1e-9);
         let budget = (MAX_CELLS_PER_ITEM * centres.len()).max(1) as Real;
-        let cells_for =
-            |cell: Real| ((span.x / cell).floor() + 1.0) * ((span.y / cell).floor() + 1.0);
+        let cells_for = |cell: Real| ((span.x / cell).floor() + 1.0) * ((span.y / cell).floor() + 1.0);
         if cells_for(cell) > budget {
             cell = cell.max((span.x * span.y / budget).sqrt());
             while cells_for(cell) > budget {
@@ -46,18 +42,8 @@ impl SpatialGrid {
         }
         let nx = (span.x / cell).floor() as usize + 1;
         let ny = (span.y / cell).floor() as usize + 1;
-        let mut grid = Self {
-            origin: lo,
-            cell,
-            nx,
-            ny,
-            starts: vec![0; nx * ny + 1],
-            items: vec![0; centres.len()],
-        };
-        let cell_of: Vec<usize> = centres
-            .iter()
-            .map(|c| grid.cell_index(grid.coords(*c)))
-            .collect();
+        let mut grid = Self { origin: lo, cell, nx, ny, starts: vec![0; nx * ny + 1], items: vec![0; centres.len()] };
+        let cell_of: Vec<usize> = centres.iter().map(|c| grid.cell_index(grid.coords(*c))).collect();
         for &c in &cell_of {
             grid.starts[c + 1] += 1;
         }

@@ -31,16 +31,8 @@ pub fn control_surface(
         let d = step(d_range, i);
         for j in 0..n {
             let phi = step(phi_range, j);
-            let w = controller.command_for(crate::attraction::TargetInputs {
-                distance: d,
-                bearing: phi,
-            });
-            points.push(SurfacePoint {
-                d,
-                phi,
-                vr: w.right,
-                vl: w.left,
-            });
+            let w = controller.command_for(crate::attraction::TargetInputs { distance: d, bearing: phi });
+            points.push(SurfacePoint { d, phi, vr: w.right, vl: w.left });
         }
     }
     points
@@ -50,10 +42,7 @@ pub fn control_surface(
 pub fn surface_csv(points: &[SurfacePoint]) -> String {
     let mut csv = String::from("d,phi,vr,vl\n");
     for p in points {
-        csv.push_str(&format!(
-            "{:.6},{:.6},{:.6},{:.6}\n",
-            p.d, p.phi, p.vr, p.vl
-        ));
+        csv.push_str(&format!("{:.6},{:.6},{:.6},{:.6}\n", p.d, p.phi, p.vr, p.vl));
     }
     csv
 }

@@ -3,10 +3,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn hybridnav(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hybridnav"))
-        .args(args)
-        .output()
-        .expect("binary runs")
+    Command::new(env!("CARGO_BIN_EXE_hybridnav")).args(args).output().expect("binary runs")
 }
 
 fn scratch(name: &str) -> PathBuf {
@@ -21,11 +18,7 @@ fn stderr(out: &Output) -> String {
 
 #[test]
 fn run_json_prints_one_object_with_the_contract_keys() {
-    let out = hybridnav(&[
-        "run",
-        map_path("paper-fig13.ron").to_str().unwrap(),
-        "--json",
-    ]);
+    let out = hybridnav(&["run", map_path("paper-fig13.ron").to_str().unwrap(), "--json"]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let text = String::from_utf8(out.stdout).unwrap();
     assert_eq!(text.trim().lines().count(), 1);
@@ -50,13 +43,7 @@ fn run_json_prints_one_object_with_the_contract_keys() {
 
 #[test]
 fn fuzzy_alone_exits_1_with_a_collision_verdict() {
-    let out = hybridnav(&[
-        "run",
-        map_path("paper-fig13.ron").to_str().unwrap(),
-        "--controller",
-        "fuzzy",
-        "--json",
-    ]);
+    let out = hybridnav(&["run", map_path("paper-fig13.ron").to_str().unwrap(), "--controller", "fuzzy", "--json"]);
     assert_eq!(out.status.code(), Some(1));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
     assert_eq!(v["verdict"], "collision");
@@ -80,15 +67,9 @@ fn trace_and_plot_are_written_for_a_good_run() {
     assert_eq!(lines.next(), Some(hybridnav::trace::TRACE_HEADER));
     let rows: Vec<&str> = lines.collect();
     assert!(rows.len() > 500);
-    assert!(
-        rows.iter().any(|r| r.contains(",avoidance,1,")),
-        "second obstacle avoided"
-    );
+    assert!(rows.iter().any(|r| r.contains(",avoidance,1,")), "second obstacle avoided");
     let svg = std::fs::read_to_string(&plot).expect("plot written");
-    assert!(
-        svg.starts_with("<svg") && svg.contains("polyline"),
-        "an SVG with the path"
-    );
+    assert!(svg.starts_with("<svg") && svg.contains("polyline"), "an SVG with the path");
 }
 
 /// Each bad-input class: exit 2, one message naming the file and the place, nothing written.
@@ -123,17 +104,11 @@ fn bad_maps_exit_2_naming_the_place_and_write_nothing() {
         let err = stderr(&out);
         assert_eq!(out.status.code(), Some(2), "{name}: {err}");
         for needle in *needles {
-            assert!(
-                err.contains(needle),
-                "{name}: message lacks {needle:?}: {err}"
-            );
+            assert!(err.contains(needle), "{name}: message lacks {needle:?}: {err}");
         }
         assert!(!err.contains("panicked"), "{name}: {err}");
         assert!(out.stdout.is_empty(), "{name}: wrote to stdout");
-        assert!(
-            !trace.exists() && !plot.exists(),
-            "{name}: wrote an output file"
-        );
+        assert!(!trace.exists() && !plot.exists(), "{name}: wrote an output file");
         let check = hybridnav(&["check", map.to_str().unwrap()]);
         assert_eq!(check.status.code(), Some(2), "check {name}");
     }
@@ -146,24 +121,10 @@ fn missing_file_and_bad_config_exit_2() {
     assert!(stderr(&out).contains("no/such/map.ron"));
     let cfg = scratch("bad-config.ron");
     std::fs::write(&cfg, "(robot: (body_radius: -1.0))").unwrap();
-    let out = hybridnav(&[
-        "run",
-        map_path("paper-fig13.ron").to_str().unwrap(),
-        "--config",
-        cfg.to_str().unwrap(),
-    ]);
+    let out = hybridnav(&["run", map_path("paper-fig13.ron").to_str().unwrap(), "--config", cfg.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(
-        stderr(&out).contains("robot.body_radius"),
-        "{}",
-        stderr(&out)
-    );
-    let out = hybridnav(&[
-        "run",
-        map_path("paper-fig13.ron").to_str().unwrap(),
-        "--selection",
-        "sideways",
-    ]);
+    assert!(stderr(&out).contains("robot.body_radius"), "{}", stderr(&out));
+    let out = hybridnav(&["run", map_path("paper-fig13.ron").to_str().unwrap(), "--selection", "sideways"]);
     assert_eq!(out.status.code(), Some(2), "usage error");
 }
 
@@ -171,13 +132,7 @@ fn missing_file_and_bad_config_exit_2() {
 fn check_accepts_every_shipped_map() {
     for map in crate::common::shipped_maps() {
         let out = hybridnav(&["check", map.to_str().unwrap()]);
-        assert_eq!(
-            out.status.code(),
-            Some(0),
-            "{}: {}",
-            map.display(),
-            stderr(&out)
-        );
+        assert_eq!(out.status.code(), Some(0), "{}: {}", map.display(), stderr(&out));
         assert!(String::from_utf8_lossy(&out.stdout).contains("ok"));
     }
 }
@@ -185,36 +140,17 @@ fn check_accepts_every_shipped_map() {
 #[test]
 fn surface_writes_the_grid_and_the_heat_maps() {
     let (csv, svg) = (scratch("surface.csv"), scratch("surface.svg"));
-    let out = hybridnav(&[
-        "surface",
-        "--csv",
-        csv.to_str().unwrap(),
-        "--plot",
-        svg.to_str().unwrap(),
-        "--resolution",
-        "11",
-    ]);
+    let out =
+        hybridnav(&["surface", "--csv", csv.to_str().unwrap(), "--plot", svg.to_str().unwrap(), "--resolution", "11"]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some("d,phi,vr,vl"));
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
     assert_eq!(rows.len(), 121);
     // Far from the target and straight ahead both wheels run at v_nav; target on the left turns left.
-    let ahead = rows
-        .iter()
-        .find(|r| (r[0] - 0.7).abs() < 1e-9 && r[1].abs() < 1e-9)
-        .unwrap();
-    assert!(
-        (ahead[2] - 0.2).abs() < 0.01 && (ahead[3] - 0.2).abs() < 0.01,
-        "{ahead:?}"
-    );
-    assert!(
-        rows.iter()
-            .filter(|r| r[1] > 0.2 && r[0] < 0.6)
-            .all(|r| r[2] > r[3])
-    );
+    let ahead = rows.iter().find(|r| (r[0] - 0.7).abs() < 1e-9 && r[1].abs() < 1e-9).unwrap();
+    assert!((ahead[2] - 0.2).abs() < 0.01 && (ahead[3] - 0.2).abs() < 0.01, "{ahead:?}");
+    assert!(rows.iter().filter(|r| r[1] > 0.2 && r[0] < 0.6).all(|r| r[2] > r[3]));
     assert!(Path::new(&svg).exists());
 }

@@ -7,19 +7,16 @@ use std::path::{Path, PathBuf};
 
 /// Path of a shipped map.
 pub fn map_path(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("maps")
-        .join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("maps").join(name)
 }
 
 /// Every shipped map.
 pub fn shipped_maps() -> Vec<PathBuf> {
-    let mut maps: Vec<PathBuf> =
-        std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("maps"))
-            .expect("maps/ exists")
-            .map(|e| e.expect("dir entry").path())
-            .filter(|p| p.extension().is_some_and(|e| e == "ron"))
-            .collect();
+    let mut maps: Vec<PathBuf> = std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("maps"))
+        .expect("maps/ exists")
+        .map(|e| e.expect("dir entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
+        .collect();
     maps.sort();
     maps
 }

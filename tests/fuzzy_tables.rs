@@ -16,21 +16,13 @@ fn each_cell_of_tables_1_and_2_dominates_at_its_centres() {
     let f = &config.fuzzy;
     let fis = inference(&config);
     let v = config.robot.nav_speed;
-    for (name, table, pick) in [
-        ("Table 1 (VR)", &TABLE_1_RIGHT, 0),
-        ("Table 2 (VL)", &TABLE_2_LEFT, 1),
-    ] {
+    for (name, table, pick) in [("Table 1 (VR)", &TABLE_1_RIGHT, 0), ("Table 2 (VL)", &TABLE_2_LEFT, 1)] {
         for i in 0..5 {
             for j in 0..7 {
                 let out = fis.evaluate(f.distance_centres[i], f.angle_centres[j]);
                 let out = if pick == 0 { out.right } else { out.left };
                 let own = f.levels[table[i][j].index()] * v;
-                let neighbours = [
-                    (i.wrapping_sub(1), j),
-                    (i + 1, j),
-                    (i, j.wrapping_sub(1)),
-                    (i, j + 1),
-                ];
+                let neighbours = [(i.wrapping_sub(1), j), (i + 1, j), (i, j.wrapping_sub(1)), (i, j + 1)];
                 for (ni, nj) in neighbours {
                     if ni >= 5 || nj >= 7 {
                         continue;
@@ -55,32 +47,16 @@ fn target_to_the_left_turns_left_and_the_robot_stops_on_the_target() {
     for phi in [0.1, 0.4, 0.8, 1.2, 1.5] {
         for d in [0.05, 0.2, 0.4, 0.6] {
             let left = fis.evaluate(d, phi);
-            assert!(
-                left.right > left.left,
-                "d={d}, φ={phi}: VR {} ≤ VL {}",
-                left.right,
-                left.left
-            );
+            assert!(left.right > left.left, "d={d}, φ={phi}: VR {} ≤ VL {}", left.right, left.left);
             let right = fis.evaluate(d, -phi);
-            assert!(
-                right.right < right.left,
-                "d={d}, φ=−{phi}: VR {} ≥ VL {}",
-                right.right,
-                right.left
-            );
+            assert!(right.right < right.left, "d={d}, φ=−{phi}: VR {} ≥ VL {}", right.right, right.left);
         }
     }
     // At d = VS, φ = Z both wheels are Z: only the neighbouring S rules leak in (about 3 %
     // of v_nav), and the robot does not turn.
     let at_target = fis.evaluate(0.0, 0.0);
-    assert!(
-        at_target.right.abs() < 0.05 * config.robot.nav_speed,
-        "{at_target:?}"
-    );
-    assert!(
-        (at_target.right - at_target.left).abs() < 1e-12,
-        "{at_target:?}"
-    );
+    assert!(at_target.right.abs() < 0.05 * config.robot.nav_speed, "{at_target:?}");
+    assert!((at_target.right - at_target.left).abs() < 1e-12, "{at_target:?}");
     let far = fis.evaluate(0.7, 0.0);
     assert!(far.right > 10.0 * at_target.right, "{far:?}");
 }
@@ -97,9 +73,7 @@ fn fast_path_matches_equations_5_and_6_within_1e9() {
             let phi = -std::f64::consts::FRAC_PI_2 + std::f64::consts::PI * b as f64 / 90.0;
             let fast = fis.evaluate(d, phi);
             let slow = fis.evaluate_reference(d, phi);
-            worst = worst
-                .max((fast.right - slow.right).abs())
-                .max((fast.left - slow.left).abs());
+            worst = worst.max((fast.right - slow.right).abs()).max((fast.left - slow.left).abs());
         }
     }
     assert!(worst < 1e-9, "fast path differs by {worst:e}");
@@ -113,9 +87,7 @@ fn min_t_norm_and_uneven_sets_take_the_general_path() {
     assert!(!fis.uses_fast_path());
     let out = fis.evaluate(0.35, 0.3);
     let reference = fis.evaluate_reference(0.35, 0.3);
-    assert!(
-        (out.right - reference.right).abs() < 1e-12 && (out.left - reference.left).abs() < 1e-12
-    );
+    assert!((out.right - reference.right).abs() < 1e-12 && (out.left - reference.left).abs() < 1e-12);
 
     let mut uneven = Config::default();
     uneven.fuzzy.distance_centres = [0.0, 0.1, 0.3, 0.5, 0.7];
@@ -132,15 +104,9 @@ fn attraction_saturates_keeping_curvature() {
     config.robot.wheel_speed_max = 0.1;
     let controller = AttractionController::new(&config);
     let unsat = AttractionController::new(&Config::default());
-    let inputs = hybridnav::attraction::TargetInputs {
-        distance: 0.6,
-        bearing: 1.0,
-    };
+    let inputs = hybridnav::attraction::TargetInputs { distance: 0.6, bearing: 1.0 };
     let a = controller.command_for(inputs);
     let b = unsat.command_for(inputs);
     assert!(a.right.abs().max(a.left.abs()) <= 0.1 + 1e-12);
-    assert!(
-        (a.right / a.left - b.right / b.left).abs() < 1e-9,
-        "curvature changed: {a:?} vs {b:?}"
-    );
+    assert!((a.right / a.left - b.right / b.left).abs() < 1e-9, "curvature changed: {a:?} vs {b:?}");
 }

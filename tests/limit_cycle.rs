@@ -2,13 +2,7 @@ use hybridnav::limit_cycle::{Direction, LimitCycle, choose_direction, obstacle_f
 use hybridnav::math::{Vec2, cross};
 
 fn cycle(direction: Direction) -> LimitCycle {
-    LimitCycle {
-        centre: Vec2::new(0.3, -0.2),
-        radius: 1.0,
-        direction,
-        omega0: 1.0,
-        speed_cap: f64::INFINITY,
-    }
+    LimitCycle { centre: Vec2::new(0.3, -0.2), radius: 1.0, direction, omega0: 1.0, speed_cap: f64::INFINITY }
 }
 
 /// Figure 8: from starts inside and outside the circle, trajectories of eq. (7) converge to
@@ -35,19 +29,15 @@ fn figure_8_trajectories_converge_to_rc_in_the_chosen_direction() {
                 p = lc.advance(p, dt);
             }
             let r = (p - lc.centre).norm();
-            assert!(
-                (r - 1.0).abs() < 0.01,
-                "{direction:?} from ({x}, {y}): r = {r}"
-            );
+            assert!((r - 1.0).abs() < 0.01, "{direction:?} from ({x}, {y}): r = {r}");
             let spin = cross(p - lc.centre, lc.field(p));
             match direction {
                 Direction::Clockwise => {
                     assert!(spin < 0.0, "a = 1 must turn clockwise from ({x}, {y})")
                 }
-                Direction::CounterClockwise => assert!(
-                    spin > 0.0,
-                    "a = −1 must turn counter-clockwise from ({x}, {y})"
-                ),
+                Direction::CounterClockwise => {
+                    assert!(spin > 0.0, "a = −1 must turn counter-clockwise from ({x}, {y})")
+                }
             }
         }
     }
@@ -67,10 +57,7 @@ fn speed_on_the_circle_is_omega0_times_rc() {
         let p = Vec2::new(rc * 0.6, rc * 0.8);
         assert!((lc.field(p).norm() - 0.1).abs() < 1e-12);
         let far = Vec2::new(4.0 * rc, 0.0);
-        assert!(
-            (lc.reference(far).speed - 0.1).abs() < 1e-12,
-            "capped far away"
-        );
+        assert!((lc.reference(far).speed - 0.1).abs() < 1e-12, "capped far away");
     }
 }
 
@@ -83,32 +70,14 @@ fn direction_rule_of_equation_9_on_both_sides_of_the_axis() {
     let left_of_axis = Vec2::new(0.0, 0.5); // yro > 0
     let right_of_axis = Vec2::new(0.5, 0.0); // yro < 0
     assert!(obstacle_frame(left_of_axis, centre, target).y > 0.0);
-    assert_eq!(
-        choose_direction(left_of_axis, centre, target),
-        Direction::Clockwise
-    );
-    assert_eq!(
-        choose_direction(right_of_axis, centre, target),
-        Direction::CounterClockwise
-    );
+    assert_eq!(choose_direction(left_of_axis, centre, target), Direction::Clockwise);
+    assert_eq!(choose_direction(right_of_axis, centre, target), Direction::CounterClockwise);
     // On the axis, behind the obstacle: yro = 0 → clockwise (yro ≥ 0).
-    assert_eq!(
-        choose_direction(Vec2::new(0.0, 1.0), centre, Vec2::new(3.0, 1.0)),
-        Direction::Clockwise
-    );
+    assert_eq!(choose_direction(Vec2::new(0.0, 1.0), centre, Vec2::new(3.0, 1.0)), Direction::Clockwise);
     // Axis pointing west (β = 180°): north of it is yro < 0.
     let west = Vec2::new(-3.0, 1.0);
-    assert_eq!(
-        choose_direction(Vec2::new(2.0, 1.3), centre, west),
-        Direction::CounterClockwise
-    );
-    assert_eq!(
-        choose_direction(Vec2::new(2.0, 0.7), centre, west),
-        Direction::Clockwise
-    );
+    assert_eq!(choose_direction(Vec2::new(2.0, 1.3), centre, west), Direction::CounterClockwise);
+    assert_eq!(choose_direction(Vec2::new(2.0, 0.7), centre, west), Direction::Clockwise);
     let frame = obstacle_frame(Vec2::new(2.0, 1.3), centre, west);
-    assert!(
-        (frame.x + 1.0).abs() < 1e-12 && (frame.y + 0.3).abs() < 1e-12,
-        "{frame:?}"
-    );
+    assert!((frame.x + 1.0).abs() < 1e-12 && (frame.y + 0.3).abs() < 1e-12, "{frame:?}");
 }

@@ -20,26 +20,17 @@ fn robot_driven_into_an_obstacle_is_stopped_not_tunnelled() {
         let mut touched = false;
         let mut deepest: f64 = 0.0;
         for _ in 0..300 {
-            plant.step(WheelSpeeds {
-                right: speed,
-                left: speed,
-            });
+            plant.step(WheelSpeeds { right: speed, left: speed });
             let p = plant.pose();
             let gap = (p.position() - obstacle.centre()).norm() - rr - obstacle.radius;
             deepest = deepest.min(gap);
             touched |= plant.in_contact();
-            assert!(
-                p.x < obstacle.x,
-                "passed the obstacle's centre at {speed} m/s: {p:?}"
-            );
+            assert!(p.x < obstacle.x, "passed the obstacle's centre at {speed} m/s: {p:?}");
         }
         assert!(touched, "no contact reported at {speed} m/s");
         assert!(deepest > -1e-3, "penetrated {deepest} m at {speed} m/s");
         let final_pose = plant.pose();
-        assert!(
-            final_pose.x > 0.20 - 0.02 - rr - 0.002,
-            "stopped too early: {final_pose:?}"
-        );
+        assert!(final_pose.x > 0.20 - 0.02 - rr - 0.002, "stopped too early: {final_pose:?}");
     }
 }
 
@@ -53,10 +44,7 @@ fn free_plant_tracks_the_commanded_unicycle_speeds() {
         plant.step(wheels);
     }
     let (v, w) = plant.velocity();
-    assert!(
-        (v.norm() - 0.1).abs() < 1e-3 && (w - 0.5).abs() < 1e-3,
-        "v {v:?}, w {w}"
-    );
+    assert!((v.norm() - 0.1).abs() < 1e-3 && (w - 0.5).abs() < 1e-3, "v {v:?}, w {w}");
     let p = plant.pose();
     assert!((p.heading - (0.5 + 0.5 * 2.0)).abs() < 0.05, "{p:?}");
 }
@@ -65,17 +53,9 @@ fn free_plant_tracks_the_commanded_unicycle_speeds() {
 fn paper_scenes_reach_the_target_certified_without_collision() {
     for name in ["paper-fig13.ron", "paper-fig15.ron"] {
         let map = load(name);
-        let (r, _) = run(
-            &map,
-            SelectionRule::Proposed,
-            ControllerKind::Hybrid,
-            PlantKind::Rapier,
-        );
+        let (r, _) = run(&map, SelectionRule::Proposed, ControllerKind::Hybrid, PlantKind::Rapier);
         assert_eq!(r.outcome, Outcome::Reached, "{name}: {r:?}");
-        assert!(
-            matches!(r.verdict(), Verdict::Clear | Verdict::Margin),
-            "{name}: {r:?}"
-        );
+        assert!(matches!(r.verdict(), Verdict::Clear | Verdict::Margin), "{name}: {r:?}");
         assert!(r.certificate.min_clearance > 0.0);
     }
 }
@@ -84,12 +64,7 @@ fn paper_scenes_reach_the_target_certified_without_collision() {
 #[test]
 fn fuzzy_alone_collides_and_the_certificate_says_so() {
     let map = load("paper-fig13.ron");
-    let (r, _) = run(
-        &map,
-        SelectionRule::Proposed,
-        ControllerKind::Fuzzy,
-        PlantKind::Rapier,
-    );
+    let (r, _) = run(&map, SelectionRule::Proposed, ControllerKind::Fuzzy, PlantKind::Rapier);
     assert_eq!(r.verdict(), Verdict::Collision, "{r:?}");
     assert_eq!(r.outcome, Outcome::Collision);
     let contact = r.certificate.contact.expect("contact recorded");

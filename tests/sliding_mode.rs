@@ -25,9 +25,7 @@ fn figures_11_12_tracking_errors_converge_and_stay() {
     let dt = 0.01;
     let first = TrackingError::new(pose, target, lc.reference(target).heading);
     assert!(
-        (first.x_e + 0.35).abs() < 1e-9
-            && (first.y_e - 0.35).abs() < 1e-9
-            && (first.alpha_e + 0.02).abs() < 0.03,
+        (first.x_e + 0.35).abs() < 1e-9 && (first.y_e - 0.35).abs() < 1e-9 && (first.alpha_e + 0.02).abs() < 0.03,
         "{first:?}"
     );
     let mut settled_at = None;
@@ -45,33 +43,17 @@ fn figures_11_12_tracking_errors_converge_and_stay() {
             _ => {}
         }
         let (v, w) = sliding_mode_law(e, &r, &gains, lc.surface_scale());
-        pose = integrate_kinematics(
-            pose,
-            WheelSpeeds::from_unicycle(v, w, wheel_base),
-            wheel_base,
-            dt,
-        );
+        pose = integrate_kinematics(pose, WheelSpeeds::from_unicycle(v, w, wheel_base), wheel_base, dt);
         target = lc.advance(target, dt);
     }
     let at = settled_at.expect("errors never settled");
-    assert!(
-        at as f64 * dt < 30.0,
-        "settled only after {} s",
-        at as f64 * dt
-    );
-    assert!(
-        ((target - lc.centre).norm() - 1.0).abs() < 0.01,
-        "virtual target on the circle"
-    );
+    assert!(at as f64 * dt < 30.0, "settled only after {} s", at as f64 * dt);
+    assert!(((target - lc.centre).norm() - 1.0).abs() < 0.01, "virtual target on the circle");
 }
 
 fn on_surface_state() -> impl Strategy<Value = (f64, f64, f64)> {
     // (ye [m], vr [m/s], κ [s/m²])
-    (
-        -0.5f64..0.5,
-        0.01f64..2.0,
-        prop_oneof![Just(1.0), 0.1f64..300.0],
-    )
+    (-0.5f64..0.5, 0.01f64..2.0, prop_oneof![Just(1.0), 0.1f64..300.0])
 }
 
 proptest! {

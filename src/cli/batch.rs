@@ -129,30 +129,16 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         bail!("--maps must be at least 1");
     }
     let shard = resolve_shard(&args)?;
-    let jobs = args
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if jobs == 0 {
         bail!("--jobs must be at least 1");
     }
     let clutter = ClutterSpec::new(args.obstacles, args.density.into(), &config);
-    let rule = if args.compare {
-        SelectionRule::Proposed
-    } else {
-        args.selection.map_or(config.selection.rule, Into::into)
-    };
+    let rule =
+        if args.compare { SelectionRule::Proposed } else { args.selection.map_or(config.selection.rule, Into::into) };
     let settings = RunSettings::new(config, Some(rule), args.controller.into());
-    let spec = StressSpec {
-        maps: args.maps,
-        seed: args.seed,
-        clutter,
-        settings,
-        shard,
-    };
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .build()
-        .context("cannot start the worker threads")?;
+    let spec = StressSpec { maps: args.maps, seed: args.seed, clutter, settings, shard };
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build().context("cannot start the worker threads")?;
     let maps = pool.install(|| spec.generate_all())?;
     if let Some(dir) = &args.failures {
         std::fs::create_dir_all(dir)
@@ -169,11 +155,7 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
     let started = Instant::now();
     let (episodes, compare_episodes) = pool.install(|| {
         let main = run_batch(&spec, &maps, rule, &tick);
-        let other = if args.compare {
-            run_batch(&spec, &maps, SelectionRule::Standard, &tick)
-        } else {
-            Vec::new()
-        };
+        let other = if args.compare { run_batch(&spec, &maps, SelectionRule::Standard, &tick) } else { Vec::new() };
         (main, other)
     });
     let wall = started.elapsed().as_secs_f64();
@@ -188,13 +170,7 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         controller: spec.settings.controller.label().to_owned(),
         compare: args.compare,
     };
-    let report = StressReport::new(
-        batch,
-        (shard != Shard::ALL).then_some(shard),
-        episodes,
-        compare_episodes,
-        wall,
-    );
+    let report = StressReport::new(batch, (shard != Shard::ALL).then_some(shard), episodes, compare_episodes, wall);
 
     if let Some(dir) = &args.failures {
         let failing: Vec<_> = report.episodes.iter().filter(|e| e.failed()).collect();
@@ -203,22 +179,14 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
             failing
                 .par_iter()
                 .map(|record| {
-                    let map = &maps
-                        .iter()
-                        .find(|(i, _)| *i == record.index)
-                        .expect("every failing map was generated")
-                        .1;
+                    let map =
+                        &maps.iter().find(|(i, _)| *i == record.index).expect("every failing map was generated").1;
                     write_failure(dir, record, map, &spec.settings)
                 })
                 .collect()
         });
-        let written =
-            written.with_context(|| format!("{}: cannot write a failure", dir.display()))?;
-        eprintln!(
-            "wrote {} failing maps (and shrunk copies) to {}",
-            written.len(),
-            dir.display()
-        );
+        let written = written.with_context(|| format!("{}: cannot write a failure", dir.display()))?;
+        eprintln!("wrote {} failing maps (and shrunk copies) to {}", written.len(), dir.display());
     }
 
     if args.json {
@@ -226,20 +194,15 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
     } else {
         println!("{}", report.to_text());
     }
-    Ok(if report.summary.collisions > 0 {
-        ExitCode::from(1)
-    } else {
-        ExitCode::SUCCESS
-    })
+    Ok(if report.summary.collisions > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
 }
 
 pub(crate) fn merge_command(args: MergeArgs) -> Result<ExitCode> {
     let mut reports = Vec::with_capacity(args.files.len());
     for path in &args.files {
-        let text = std::fs::read_to_string(path)
-            .with_context(|| format!("{}: cannot read", path.display()))?;
-        let report: StressReport = serde_json::from_str(&text)
-            .with_context(|| format!("{}: not a `stress --json` report", path.display()))?;
+        let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+        let report: StressReport =
+            serde_json::from_str(&text).with_context(|| format!("{}: not a `stress --json` report", path.display()))?;
         reports.push(report);
     }
     let merged = StressReport::merge(reports)?;
@@ -248,9 +211,5 @@ pub(crate) fn merge_command(args: MergeArgs) -> Result<ExitCode> {
     } else {
         println!("{}", merged.to_text());
     }
-    Ok(if merged.summary.collisions > 0 {
-        ExitCode::from(1)
-    } else {
-        ExitCode::SUCCESS
-    })
+    Ok(if merged.summary.collisions > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
 }

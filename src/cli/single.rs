@@ -58,11 +58,7 @@ pub(crate) struct SurfaceArgs {
 pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
     let config = args.config.load()?;
     let map = Map::load(&args.map, config.robot.body_radius)?;
-    let settings = RunSettings::new(
-        config,
-        args.selection.map(Into::into),
-        args.controller.into(),
-    );
+    let settings = RunSettings::new(config, args.selection.map(Into::into), args.controller.into());
     let keep = args.trace.is_some() || args.plot.is_some();
     let mut records: Vec<StepRecord> = Vec::new();
     let result = run_map(&map, &settings, |r| {
@@ -72,29 +68,16 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
     });
     let label = map_label(&map, &args.map);
     let c = &settings.config;
-    let report = RunReport::new(
-        &label,
-        c.selection.rule.label(),
-        settings.controller.label(),
-        &result,
-    );
+    let report = RunReport::new(&label, c.selection.rule.label(), settings.controller.label(), &result);
     if let Some(path) = &args.trace {
         let mut csv = Vec::new();
         hybridnav::trace::write_trace(&mut csv, &records)?;
         write_file(path, &csv)?;
     }
     if let Some(path) = &args.plot {
-        let title = format!(
-            "{label}: {} / {} — {}, {}",
-            report.controller, report.selection, report.outcome, report.verdict
-        );
-        let svg = hybridnav::plot::plot_run(
-            &map,
-            &records,
-            c.robot.body_radius,
-            c.selection.safety_margin,
-            &title,
-        )?;
+        let title =
+            format!("{label}: {} / {} — {}, {}", report.controller, report.selection, report.outcome, report.verdict);
+        let svg = hybridnav::plot::plot_run(&map, &records, c.robot.body_radius, c.selection.safety_margin, &title)?;
         write_file(path, svg.as_bytes())?;
     }
     if args.json {
@@ -104,11 +87,7 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
     }
     let success = result.outcome == hybridnav::episode::Outcome::Reached
         && result.verdict() != hybridnav::certificate::Verdict::Collision;
-    Ok(if success {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(1)
-    })
+    Ok(if success { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }
 
 pub(crate) fn check_command(args: CheckArgs) -> Result<ExitCode> {
@@ -121,10 +100,7 @@ pub(crate) fn check_command(args: CheckArgs) -> Result<ExitCode> {
     for (i, a) in map.obstacles.iter().enumerate() {
         for b in &map.obstacles[i + 1..] {
             let gap = (a.centre() - b.centre()).norm();
-            if gap
-                < a.convergence_radius(rr, s.safety_margin)
-                    + b.convergence_radius(rr, s.safety_margin)
-            {
+            if gap < a.convergence_radius(rr, s.safety_margin) + b.convergence_radius(rr, s.safety_margin) {
                 overlaps += 1;
             }
         }

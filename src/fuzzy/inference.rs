@@ -22,11 +22,7 @@ pub struct SugenoInference {
     t_norm: TNorm,
 }
 
-fn table_values(
-    table: &RuleTable,
-    levels: &[Real; 5],
-    scale: Real,
-) -> [[Real; ANGLE_SETS]; DISTANCE_SETS] {
+fn table_values(table: &RuleTable, levels: &[Real; 5], scale: Real) -> [[Real; ANGLE_SETS]; DISTANCE_SETS] {
     table.map(|row| row.map(|level| levels[level.index()] * scale))
 }
 
@@ -61,13 +57,7 @@ impl SugenoInference {
         let mut mu_d = [0.0; DISTANCE_SETS];
         let mut mu_phi = [0.0; ANGLE_SETS];
         memberships(d, &self.d_centres, self.d_sigma, self.d_spacing, &mut mu_d);
-        memberships(
-            phi,
-            &self.phi_centres,
-            self.phi_sigma,
-            self.phi_spacing,
-            &mut mu_phi,
-        );
+        memberships(phi, &self.phi_centres, self.phi_sigma, self.phi_spacing, &mut mu_phi);
         match self.t_norm {
             TNorm::Product => self.bilinear(&mu_d, &mu_phi),
             TNorm::Min => self.min_strengths(&mu_d, &mu_phi),
@@ -89,17 +79,10 @@ impl SugenoInference {
         }
         let sum_phi: Real = mu_phi.iter().sum();
         let inv = 1.0 / (sum_d * sum_phi);
-        WheelSpeeds {
-            right: num_r * inv,
-            left: num_l * inv,
-        }
+        WheelSpeeds { right: num_r * inv, left: num_l * inv }
     }
 
-    fn min_strengths(
-        &self,
-        mu_d: &[Real; DISTANCE_SETS],
-        mu_phi: &[Real; ANGLE_SETS],
-    ) -> WheelSpeeds {
+    fn min_strengths(&self, mu_d: &[Real; DISTANCE_SETS], mu_phi: &[Real; ANGLE_SETS]) -> WheelSpeeds {
         let (mut num_r, mut num_l, mut den) = (0.0, 0.0, 0.0);
         for i in 0..DISTANCE_SETS {
             for j in 0..ANGLE_SETS {
@@ -109,10 +92,7 @@ impl SugenoInference {
                 den += w;
             }
         }
-        WheelSpeeds {
-            right: num_r / den,
-            left: num_l / den,
-        }
+        WheelSpeeds { right: num_r / den, left: num_l / den }
     }
 }
 
@@ -135,9 +115,6 @@ impl SugenoInference {
                 den += w;
             }
         }
-        WheelSpeeds {
-            right: num_r / den,
-            left: num_l / den,
-        }
+        WheelSpeeds { right: num_r / den, left: num_l / den }
     }
 }

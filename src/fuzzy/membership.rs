@@ -58,8 +58,6 @@ pub fn even_spacing<const N: usize>(centres: &[Real; N]) -> Option<Real> {
     if !(h > 0.0) {
         return None;
     }
-    let even = centres
-        .windows(2)
-        .all(|w| ((w[1] - w[0]) - h).abs() <= 1e-9 * h);
+    let even = centres.windows(2).all(|w| ((w[1] - w[0]) - h).abs() <= 1e-9 * h);
     even.then_some(h)
 }

@@ -16,11 +16,7 @@ pub struct KinematicPlant {
 impl KinematicPlant {
     /// A robot at `pose` with wheel base L and a fixed step.
     pub fn new(pose: Pose, wheel_base: Real, time_step: Real) -> Self {
-        Self {
-            pose,
-            wheel_base,
-            time_step,
-        }
+        Self { pose, wheel_base, time_step }
     }
 }
 

@@ -34,10 +34,8 @@ impl RapierPlant {
         world.integration_parameters.dt = p.time_step;
         world.integration_parameters.length_unit = p.length_unit;
         for o in obstacles {
-            let collider = ColliderBuilder::ball(o.radius)
-                .translation(to_glam(o.centre()))
-                .friction(0.0)
-                .restitution(0.0);
+            let collider =
+                ColliderBuilder::ball(o.radius).translation(to_glam(o.centre())).friction(0.0).restitution(0.0);
             let _ = world.insert_collider(collider, None);
         }
         let rr = config.robot.body_radius;
@@ -46,10 +44,7 @@ impl RapierPlant {
             .rotation(start.heading)
             .can_sleep(false)
             .ccd_enabled(true);
-        let collider = ColliderBuilder::ball(rr)
-            .mass(p.mass)
-            .friction(0.0)
-            .restitution(0.0);
+        let collider = ColliderBuilder::ball(rr).mass(p.mass).friction(0.0).restitution(0.0);
         let (robot, robot_collider) = world.insert(body, collider);
         let contact_tolerance = world.integration_parameters.allowed_linear_error();
         Self {

@@ -96,10 +96,7 @@ impl StressSpec {
 
     /// Checks that every map of this shard can be generated (before anything runs).
     pub fn generate_all(&self) -> Result<Vec<(usize, Map)>, CrowdedError> {
-        self.indices()
-            .into_par_iter()
-            .map(|i| self.map(i).map(|m| (i, m)))
-            .collect()
+        self.indices().into_par_iter().map(|i| self.map(i).map(|m| (i, m))).collect()
     }
 }
 

@@ -27,9 +27,7 @@ pub enum ShardError {
         value: String,
     },
     /// An index from the environment without a count.
-    #[error(
-        "{0} is set but the shard count is not: pass --shard-count N (or set SLURM_ARRAY_TASK_COUNT)"
-    )]
+    #[error("{0} is set but the shard count is not: pass --shard-count N (or set SLURM_ARRAY_TASK_COUNT)")]
     MissingCount(&'static str),
 }
 
@@ -59,18 +57,11 @@ impl Shard {
     /// The shard from a scheduler's environment, when it sets one: Slurm's
     /// `SLURM_ARRAY_TASK_ID` (less `SLURM_ARRAY_TASK_MIN`) of `SLURM_ARRAY_TASK_COUNT`, or
     /// Kubernetes' `JOB_COMPLETION_INDEX` of `count` (`--shard-count`). `env` looks a variable up.
-    pub fn from_env(
-        env: impl Fn(&str) -> Option<String>,
-        count: Option<usize>,
-    ) -> Result<Option<Self>, ShardError> {
+    pub fn from_env(env: impl Fn(&str) -> Option<String>, count: Option<usize>) -> Result<Option<Self>, ShardError> {
         let number = |name: &'static str| -> Result<Option<usize>, ShardError> {
             match env(name) {
                 None => Ok(None),
-                Some(value) => value
-                    .trim()
-                    .parse()
-                    .map(Some)
-                    .map_err(|_| ShardError::BadVariable { name, value }),
+                Some(value) => value.trim().parse().map(Some).map_err(|_| ShardError::BadVariable { name, value }),
             }
         };
         let (index, var) = if let Some(id) = number("SLURM_ARRAY_TASK_ID")? {
@@ -85,9 +76,7 @@ impl Shard {
             Some(n) => n,
             None => number("SLURM_ARRAY_TASK_COUNT")?.ok_or(ShardError::MissingCount(var))?,
         };
-        Self::new(index, count)
-            .map(Some)
-            .ok_or_else(|| ShardError::Malformed(format!("{index}/{count}")))
+        Self::new(index, count).map(Some).ok_or_else(|| ShardError::Malformed(format!("{index}/{count}")))
     }
 }
 

@@ -19,10 +19,7 @@ pub struct FailureKind {
 impl FailureKind {
     /// The failure of a record.
     pub fn of(record: &EpisodeRecord) -> Self {
-        Self {
-            outcome: record.outcome,
-            collided: record.verdict == Verdict::Collision,
-        }
+        Self { outcome: record.outcome, collided: record.verdict == Verdict::Collision }
     }
 
     /// Whether running `map` fails this same way.
@@ -87,14 +84,7 @@ pub fn write_failure(
     shrunk.name = Some(format!("{}-shrunk", map.name.as_deref().unwrap_or("map")));
     std::fs::write(
         &small,
-        text(
-            &shrunk,
-            &format!(
-                "shrunk from {} to {} obstacles",
-                map.obstacles.len(),
-                shrunk.obstacles.len()
-            ),
-        )?,
+        text(&shrunk, &format!("shrunk from {} to {} obstacles", map.obstacles.len(), shrunk.obstacles.len()))?,
     )?;
     Ok((full, small))
 }

@@ -25,14 +25,8 @@ impl Distribution {
             return Self::default();
         }
         values.sort_by(f64::total_cmp);
-        let rank =
-            |q: f64| values[((q * values.len() as f64).ceil() as usize).clamp(1, values.len()) - 1];
-        Self {
-            min: values[0],
-            median: rank(0.5),
-            p95: rank(0.95),
-            max: values[values.len() - 1],
-        }
+        let rank = |q: f64| values[((q * values.len() as f64).ceil() as usize).clamp(1, values.len()) - 1];
+        Self { min: values[0], median: rank(0.5), p95: rank(0.95), max: values[values.len() - 1] }
     }
 }
 
@@ -78,20 +72,12 @@ impl Summary {
             margin_runs: count(&|e| e.verdict == Verdict::Margin),
             timeouts: count(&|e| e.outcome == Outcome::Timeout),
             stuck: count(&|e| e.outcome == Outcome::Stuck),
-            success_rate: if episodes.is_empty() {
-                0.0
-            } else {
-                reached as f64 / episodes.len() as f64
-            },
+            success_rate: if episodes.is_empty() { 0.0 } else { reached as f64 / episodes.len() as f64 },
             path_length_m: Distribution::of(ok.iter().map(|e| e.path_length_m).collect()),
             sim_time_s: Distribution::of(ok.iter().map(|e| e.sim_time_s).collect()),
             min_clearance_m: Distribution::of(episodes.iter().map(|e| e.min_clearance_m).collect()),
-            max_tracking_error_m: Distribution::of(
-                episodes.iter().map(|e| e.max_tracking_error_m).collect(),
-            ),
-            controller_step_ns: Distribution::of(
-                episodes.iter().map(|e| e.controller_step_ns).collect(),
-            ),
+            max_tracking_error_m: Distribution::of(episodes.iter().map(|e| e.max_tracking_error_m).collect()),
+            controller_step_ns: Distribution::of(episodes.iter().map(|e| e.controller_step_ns).collect()),
         }
     }
 }
@@ -129,11 +115,7 @@ impl Comparison {
         Self {
             paired_maps: n,
             ratio_median: Distribution::of(ratios.clone()).median,
-            ratio_mean: if n == 0 {
-                0.0
-            } else {
-                ratios.iter().sum::<f64>() / n as f64
-            },
+            ratio_mean: if n == 0 { 0.0 } else { ratios.iter().sum::<f64>() / n as f64 },
             proposed_shorter_share: if n == 0 {
                 0.0
             } else {
@@ -141,10 +123,7 @@ impl Comparison {
             },
             proposed_success_rate: rate(proposed),
             standard_success_rate: rate(standard),
-            standard_collisions: standard
-                .iter()
-                .filter(|e| e.verdict == Verdict::Collision)
-                .count(),
+            standard_collisions: standard.iter().filter(|e| e.verdict == Verdict::Collision).count(),
         }
     }
 }
@@ -228,20 +207,14 @@ impl StressReport {
     ) -> Self {
         episodes.sort_by_key(|e| e.index);
         compare_episodes.sort_by_key(|e| e.index);
-        let compare = batch
-            .compare
-            .then(|| Comparison::of(&episodes, &compare_episodes));
+        let compare = batch.compare.then(|| Comparison::of(&episodes, &compare_episodes));
         let runs = episodes.len() + compare_episodes.len();
         Self {
             summary: Summary::of(&episodes),
             batch,
             shard,
             compare,
-            episodes_per_s: if wall_time_s > 0.0 {
-                runs as f64 / wall_time_s
-            } else {
-                0.0
-            },
+            episodes_per_s: if wall_time_s > 0.0 { runs as f64 / wall_time_s } else { 0.0 },
             wall_time_s,
             episodes,
             compare_episodes,
@@ -267,10 +240,7 @@ impl StressReport {
             return Err(MergeError::Duplicate(w[0].index));
         }
         if episodes.len() != first.batch_maps {
-            return Err(MergeError::Incomplete {
-                got: episodes.len(),
-                want: first.batch_maps,
-            });
+            return Err(MergeError::Incomplete { got: episodes.len(), want: first.batch_maps });
         }
         Ok(Self::new(first, None, episodes, compare_episodes, wall))
     }
@@ -293,13 +263,7 @@ impl StressReport {
         let s = &self.summary;
         let b = &self.batch;
         let d = |x: &Distribution, unit: &str, k: f64, prec: usize| {
-            format!(
-                "median {:.p$} {unit}, p95 {:.p$}, max {:.p$}",
-                x.median * k,
-                x.p95 * k,
-                x.max * k,
-                p = prec
-            )
+            format!("median {:.p$} {unit}, p95 {:.p$}, max {:.p$}", x.median * k, x.p95 * k, x.max * k, p = prec)
         };
         let mut text = format!(
             "{} {} maps, {} obstacles, {} / {}{}\n  reached {} ({:.1} %), collisions {}, margin runs {}, timeouts {}, stuck {}\n  path length: {}\n  sim time:    {}\n  min clearance: min {:.4} m, median {:.4}, p95 {:.4}\n  controller step: {}\n  {:.1} episodes/s ({:.2} s wall)",
@@ -308,8 +272,7 @@ impl StressReport {
             b.obstacles,
             b.controller,
             b.selection,
-            self.shard
-                .map_or(String::new(), |sh| format!(", shard {sh}")),
+            self.shard.map_or(String::new(), |sh| format!(", shard {sh}")),
             s.reached,
             100.0 * s.success_rate,
             s.collisions,
