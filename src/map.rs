@@ -43,7 +43,7 @@ impl Point {
 #[serde(deny_unknown_fields, rename = "Map")]
 pub struct Map {
     /// Optional name shown in reports.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none", serialize_with = "name_as_plain_string")]
     pub name: Option<String>,
     /// Start pose.
     pub start: Pose,
@@ -51,6 +51,11 @@ pub struct Map {
     pub target: Point,
     /// Obstacles.
     pub obstacles: Vec<Obstacle>,
+}
+
+/// Writes `name: "…"` rather than RON's `name: Some("…")`, so written maps read as the schema.
+fn name_as_plain_string<S: serde::Serializer>(name: &Option<String>, serializer: S) -> Result<S::Ok, S::Error> {
+    serializer.serialize_str(name.as_deref().unwrap_or_default())
 }
 
 /// A number that must be finite (NaN and ±inf are refused where they stand).

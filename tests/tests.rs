@@ -6,6 +6,8 @@ mod common;
 mod certificate;
 /// The CLI contract: exit codes, JSON, messages naming the place, nothing written.
 mod cli;
+/// The seeded clutter generator's guarantees.
+mod clutter;
 /// Config: RON round trip, unknown fields, invalid values.
 mod config;
 /// Tables 1–2, the sign check, the fast inference path against eq. (5)–(6).
@@ -18,3 +20,5 @@ mod paper_scenes;
 mod physics;
 /// Figures 11–12 and the Lyapunov property of the sliding surface.
 mod sliding_mode;
+/// Stress batches: determinism, shards and merge, failure capture.
+mod stress;

@@ -1,6 +1,6 @@
 //! `gen`, `stress` and `merge`: random clutter at scale.
 
-use super::{ConfigArg, Controller, Selection, write_file};
+use super::{ConfigArg, Controller, Selection, emit, write_file};
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use hybridnav::action_selection::SelectionRule;
@@ -55,7 +55,7 @@ pub(crate) struct StressArgs {
     /// Number of maps M.
     #[arg(long, default_value_t = 1000)]
     maps: usize,
-    /// Base seed S (map i has seed S + i).
+    /// Base seed S (map i gets a seed mixed from S and i, printed with failures).
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Obstacles per map.
@@ -111,7 +111,7 @@ pub(crate) fn gen_command(args: GenArgs) -> Result<ExitCode> {
     let text = format!("{}\n", map.to_ron_string()?);
     match &args.output {
         Some(path) => write_file(path, text.as_bytes())?,
-        None => print!("{text}"),
+        None => emit(&text)?,
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -190,9 +190,9 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
     }
 
     if args.json {
-        println!("{}", serde_json::to_string(&report)?);
+        emit(&format!("{}\n", serde_json::to_string(&report)?))?;
     } else {
-        println!("{}", report.to_text());
+        emit(&format!("{}\n", report.to_text()))?;
     }
     Ok(if report.summary.collisions > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
 }
@@ -207,9 +207,9 @@ pub(crate) fn merge_command(args: MergeArgs) -> Result<ExitCode> {
     }
     let merged = StressReport::merge(reports)?;
     if args.json {
-        println!("{}", serde_json::to_string(&merged)?);
+        emit(&format!("{}\n", serde_json::to_string(&merged)?))?;
     } else {
-        println!("{}", merged.to_text());
+        emit(&format!("{}\n", merged.to_text()))?;
     }
     Ok(if merged.summary.collisions > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
 }

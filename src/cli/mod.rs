@@ -103,6 +103,16 @@ pub fn run() -> Result<ExitCode> {
     }
 }
 
+/// Writes `text` to stdout; a closed pipe (`| head`) ends the output quietly.
+pub(crate) fn emit(text: &str) -> Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e).context("cannot write to stdout"),
+        _ => Ok(()),
+    }
+}
+
 pub(crate) fn write_file(path: &Path, contents: &[u8]) -> Result<()> {
     std::fs::write(path, contents).with_context(|| format!("{}: cannot write", path.display()))
 }

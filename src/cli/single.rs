@@ -1,6 +1,6 @@
 //! `run`, `check` and `surface`: one map, or the fuzzy controller alone.
 
-use super::{ConfigArg, Controller, Selection, map_label, write_file};
+use super::{ConfigArg, Controller, Selection, emit, map_label, write_file};
 use anyhow::Result;
 use clap::Args;
 use hybridnav::Map;
@@ -81,9 +81,9 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
         write_file(path, svg.as_bytes())?;
     }
     if args.json {
-        println!("{}", report.to_json());
+        emit(&format!("{}\n", report.to_json()))?;
     } else {
-        println!("{}", report.to_text());
+        emit(&format!("{}\n", report.to_text()))?;
     }
     let success = result.outcome == hybridnav::episode::Outcome::Reached
         && result.verdict() != hybridnav::certificate::Verdict::Collision;
@@ -94,29 +94,22 @@ pub(crate) fn check_command(args: CheckArgs) -> Result<ExitCode> {
     let config = args.config.load()?;
     let map = Map::load(&args.map, config.robot.body_radius)?;
     let label = map_label(&map, &args.map);
-    let s = &config.selection;
-    let rr = config.robot.body_radius;
-    let mut overlaps = 0;
-    for (i, a) in map.obstacles.iter().enumerate() {
-        for b in &map.obstacles[i + 1..] {
-            let gap = (a.centre() - b.centre()).norm();
-            if gap < a.convergence_radius(rr, s.safety_margin) + b.convergence_radius(rr, s.safety_margin) {
-                overlaps += 1;
-            }
-        }
+    let (rr, delta) = (config.robot.body_radius, config.selection.safety_margin);
+    let centres: Vec<_> = map.obstacles.iter().map(|o| o.centre()).collect();
+    let radii: Vec<f64> = map.obstacles.iter().map(|o| o.convergence_radius(rr, delta)).collect();
+    let clusters = hybridnav::clusters::overlap_components(&centres, &radii);
+    let mut sizes = std::collections::BTreeMap::<u32, usize>::new();
+    for c in &clusters {
+        *sizes.entry(*c).or_default() += 1;
     }
+    let clustered: usize = sizes.values().filter(|&&n| n > 1).sum();
     let target = map.target.to_vec();
-    let target_inside = map
-        .obstacles
-        .iter()
-        .filter(|o| (target - o.centre()).norm() < o.convergence_radius(rr, s.safety_margin))
-        .count();
-    println!(
-        "{label}: ok, {} obstacles; {} overlapping convergence-circle pairs; target inside {} convergence circles",
+    let target_inside = map.obstacles.iter().zip(&radii).filter(|(o, rc)| (target - o.centre()).norm() < **rc).count();
+    emit(&format!(
+        "{label}: ok, {} obstacles; {clustered} in {} clusters of overlapping convergence circles; target inside {target_inside} convergence circles\n",
         map.obstacles.len(),
-        overlaps,
-        target_inside
-    );
+        sizes.values().filter(|&&n| n > 1).count(),
+    ))?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -138,7 +131,7 @@ pub(crate) fn surface_command(args: SurfaceArgs) -> Result<ExitCode> {
     }
     match &args.csv {
         Some(path) => write_file(path, csv.as_bytes())?,
-        None if args.plot.is_none() => print!("{csv}"),
+        None if args.plot.is_none() => emit(&csv)?,
         None => {}
     }
     Ok(ExitCode::SUCCESS)

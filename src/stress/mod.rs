@@ -63,7 +63,7 @@ impl EpisodeRecord {
     }
 }
 
-/// A batch: M maps from a base seed (map i has seed `seed + i`), one clutter spec, one setting.
+/// A batch: M maps from a base seed (see [`StressSpec::map_seed`]), one clutter spec, one setting.
 #[derive(Debug, Clone)]
 pub struct StressSpec {
     /// Number of maps M in the whole (unsharded) batch.
@@ -79,9 +79,10 @@ pub struct StressSpec {
 }
 
 impl StressSpec {
-    /// The seed of map `index`.
+    /// The seed of map `index`: SplitMix64 of (S, i), so that batches from neighbouring base
+    /// seeds do not share maps. `hybridnav gen --seed` with it rebuilds the map.
     pub fn map_seed(&self, index: usize) -> u64 {
-        self.seed.wrapping_add(index as u64)
+        splitmix64(splitmix64(self.seed) ^ index as u64)
     }
 
     /// The map of `index`.
@@ -98,6 +99,14 @@ impl StressSpec {
     pub fn generate_all(&self) -> Result<Vec<(usize, Map)>, CrowdedError> {
         self.indices().into_par_iter().map(|i| self.map(i).map(|m| (i, m))).collect()
     }
+}
+
+/// SplitMix64's finaliser (Steele, Lea, Flood 2014): a bijective 64-bit mix.
+fn splitmix64(x: u64) -> u64 {
+    let mut z = x.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
 }
 
 /// Runs `maps` with `rule`, in parallel on the current rayon pool, calling `tick` after each.

@@ -160,7 +160,7 @@ pub struct StressReport {
     #[serde(flatten)]
     pub summary: Summary,
     /// standard vs proposed, with `--compare`.
-    pub compare: Option<Comparison>,
+    pub comparison: Option<Comparison>,
     /// Episodes per second of wall time (not deterministic).
     pub episodes_per_s: f64,
     /// Wall time [s] (summed over shards when merged; not deterministic).
@@ -207,13 +207,13 @@ impl StressReport {
     ) -> Self {
         episodes.sort_by_key(|e| e.index);
         compare_episodes.sort_by_key(|e| e.index);
-        let compare = batch.compare.then(|| Comparison::of(&episodes, &compare_episodes));
+        let comparison = batch.compare.then(|| Comparison::of(&episodes, &compare_episodes));
         let runs = episodes.len() + compare_episodes.len();
         Self {
             summary: Summary::of(&episodes),
             batch,
             shard,
-            compare,
+            comparison,
             episodes_per_s: if wall_time_s > 0.0 { runs as f64 / wall_time_s } else { 0.0 },
             wall_time_s,
             episodes,
@@ -288,7 +288,7 @@ impl StressReport {
             self.episodes_per_s,
             self.wall_time_s,
         );
-        if let Some(c) = &self.compare {
+        if let Some(c) = &self.comparison {
             text.push_str(&format!(
                 "\n  compare: standard/proposed path ratio median {:.4}, mean {:.4}, proposed shorter on {:.1} % of {} paired maps\n           success proposed {:.1} %, standard {:.1} % ({} collisions)",
                 c.ratio_median,

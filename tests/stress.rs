@@ -1,0 +1,137 @@
+use hybridnav::stress::{Shard, StressReport};
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn hybridnav(args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_hybridnav"));
+    cmd.args(args)
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("SLURM_ARRAY_TASK_COUNT")
+        .env_remove("JOB_COMPLETION_INDEX");
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    cmd.output().expect("binary runs")
+}
+
+fn report(out: &Output) -> StressReport {
+    assert!(out.status.code().is_some_and(|c| c <= 1), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("stress --json is a report")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("hybridnav-stress-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+const BATCH: &[&str] = &["stress", "--maps", "24", "--seed", "11", "--density", "dense", "--obstacles", "25", "--json"];
+
+#[test]
+fn gen_writes_byte_identical_ron_for_one_seed() {
+    let a = hybridnav(&["gen", "--seed", "42", "--density", "dense"], &[]);
+    let b = hybridnav(&["gen", "--seed", "42", "--density", "dense"], &[]);
+    assert_eq!(a.status.code(), Some(0));
+    assert_eq!(a.stdout, b.stdout);
+    let file = scratch("gen").join("m.ron");
+    std::fs::write(&file, &a.stdout).unwrap();
+    assert_eq!(hybridnav(&["check", file.to_str().unwrap()], &[]).status.code(), Some(0), "the written map loads");
+}
+
+/// The same arguments give the same summary for any thread count, run after run.
+#[test]
+fn summary_is_identical_for_one_and_two_jobs() {
+    let one = report(&hybridnav(&[BATCH, &["--jobs", "1"]].concat(), &[]));
+    let two = report(&hybridnav(&[BATCH, &["--jobs", "2"]].concat(), &[]));
+    let again = report(&hybridnav(&[BATCH, &["--jobs", "2"]].concat(), &[]));
+    assert_eq!(one.summary.maps, 24);
+    assert_eq!(one.deterministic_view(), two.deterministic_view());
+    assert_eq!(two.deterministic_view(), again.deterministic_view());
+}
+
+/// `merge` of three shards (one from `--shard`, one from Slurm's variables, one from a
+/// Kubernetes index) is the unsharded summary.
+#[test]
+fn merge_of_three_shards_equals_the_unsharded_run() {
+    let dir = scratch("merge");
+    let whole = report(&hybridnav(BATCH, &[]));
+    let shard0 = hybridnav(&[BATCH, &["--shard", "0/3"]].concat(), &[]);
+    let shard1 = hybridnav(BATCH, &[("SLURM_ARRAY_TASK_ID", "1"), ("SLURM_ARRAY_TASK_COUNT", "3")]);
+    let shard2 = hybridnav(&[BATCH, &["--shard-count", "3"]].concat(), &[("JOB_COMPLETION_INDEX", "2")]);
+    let mut files = Vec::new();
+    for (k, out) in [shard0, shard1, shard2].iter().enumerate() {
+        let r = report(out);
+        assert_eq!(r.shard, Some(Shard { index: k, count: 3 }));
+        assert_eq!(r.summary.maps, 8);
+        let f = dir.join(format!("shard{k}.json"));
+        std::fs::write(&f, &out.stdout).unwrap();
+        files.push(f);
+    }
+    let args: Vec<&str> = ["merge", "--json"].into_iter().chain(files.iter().map(|f| f.to_str().unwrap())).collect();
+    let merged = report(&hybridnav(&args, &[]));
+    assert_eq!(merged.deterministic_view(), whole.deterministic_view());
+
+    let missing = hybridnav(&["merge", files[0].to_str().unwrap(), files[1].to_str().unwrap()], &[]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("shard is missing"));
+}
+
+/// A failing map is written with its seed and outcome in the name, replays to the same
+/// outcome, and its shrunk copy has fewer obstacles and still fails the same way.
+#[test]
+fn failures_are_written_replayable_and_shrunk() {
+    let dir = scratch("failures");
+    let out = hybridnav(
+        &[
+            "stress",
+            "--maps",
+            "3",
+            "--seed",
+            "5",
+            "--controller",
+            "fuzzy",
+            "--json",
+            "--failures",
+            dir.to_str().unwrap(),
+        ],
+        &[],
+    );
+    let r = report(&out);
+    assert_eq!(out.status.code(), Some(1), "fuzzy alone collides somewhere");
+    let failed: Vec<_> = r.episodes.iter().filter(|e| e.failed()).collect();
+    assert!(!failed.is_empty());
+    for e in failed {
+        let stem = format!("seed-{}-{}", e.seed, e.outcome.label());
+        let full = dir.join(format!("{stem}.ron"));
+        let shrunk = dir.join(format!("{stem}-shrunk.ron"));
+        for (file, expect_fewer) in [(&full, false), (&shrunk, true)] {
+            let replay = hybridnav(&["run", file.to_str().unwrap(), "--controller", "fuzzy", "--json"], &[]);
+            assert_eq!(replay.status.code(), Some(1), "{}", file.display());
+            let v: serde_json::Value = serde_json::from_slice(&replay.stdout).unwrap();
+            assert_eq!(v["outcome"], e.outcome.label(), "{} replays to another outcome", file.display());
+            if expect_fewer {
+                let count = |f: &PathBuf| std::fs::read_to_string(f).unwrap().matches("radius").count();
+                assert!(count(&shrunk) < count(&full), "shrunk copy is not smaller");
+            }
+        }
+        let regenerated = hybridnav(&["gen", "--seed", &e.seed.to_string()], &[]);
+        let written = std::fs::read_to_string(&full).unwrap();
+        assert!(written.ends_with(&String::from_utf8(regenerated.stdout).unwrap()), "gen --seed rebuilds the map");
+    }
+}
+
+#[test]
+fn shard_environment_is_read_as_documented() {
+    let env = |pairs: &'static [(&'static str, &'static str)]| {
+        move |k: &str| pairs.iter().find(|(n, _)| *n == k).map(|(_, v)| v.to_string())
+    };
+    assert_eq!(Shard::from_env(env(&[]), None), Ok(None));
+    let slurm = env(&[("SLURM_ARRAY_TASK_ID", "5"), ("SLURM_ARRAY_TASK_MIN", "4"), ("SLURM_ARRAY_TASK_COUNT", "3")]);
+    assert_eq!(Shard::from_env(slurm, None), Ok(Some(Shard { index: 1, count: 3 })));
+    assert_eq!(Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "2")]), Some(4)), Ok(Some(Shard { index: 2, count: 4 })));
+    assert!(Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "2")]), None).is_err(), "an index needs a count");
+    assert!(Shard::from_env(env(&[("JOB_COMPLETION_INDEX", "7")]), Some(4)).is_err(), "index past the count");
+    assert!(Shard::parse("3/3").is_err() && Shard::parse("x").is_err());
+    assert_eq!(Shard::parse("2/5"), Ok(Shard { index: 2, count: 5 }));
+}
