@@ -218,6 +218,13 @@ pub struct PlantConfig {
     /// rapier's length unit [m]: its contact tolerances (allowed linear error 0.005 and
     /// prediction distance 0.02 length units) scale with it.
     pub length_unit: Real,
+    /// rapier's continuous collision detection for the robot. Off by default: at the 0.3 m/s
+    /// wheel limit a step moves 3 mm against bodies ≥ 9 cm across, and rapier's speculative
+    /// contacts already stop it (tested at the 1 m/s hardware limit); CCD costs ~0.6 µs a step.
+    pub ccd: bool,
+    /// Motor command resolution [m/s]: wheel-speed corrections smaller than this are not
+    /// applied (Khepera II's own speed unit is 8 mm/s).
+    pub velocity_resolution: Real,
 }
 
 impl Default for PlantConfig {
@@ -233,6 +240,8 @@ impl Default for PlantConfig {
             max_angular_accel: 200.0,
             max_lateral_accel: 5.0,
             length_unit: 0.01,
+            ccd: false,
+            velocity_resolution: 1e-4,
         }
     }
 }
@@ -324,6 +333,7 @@ impl Config {
         positive("plant.max_angular_accel", p.max_angular_accel)?;
         positive("plant.max_lateral_accel", p.max_lateral_accel)?;
         positive("plant.length_unit", p.length_unit)?;
+        finite("plant.velocity_resolution", p.velocity_resolution)?;
         let e = &self.episode;
         positive("episode.goal_tolerance", e.goal_tolerance)?;
         positive("episode.time_limit", e.time_limit)?;

@@ -39,6 +39,7 @@ pub mod sliding_mode;
 pub use config::Config;
 pub use controller::{ControllerKind, HybridController};
 pub use map::Map;
+pub mod bench;
 pub mod clusters;
 pub mod clutter;
 pub mod obstacle_set;

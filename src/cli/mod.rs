@@ -36,6 +36,17 @@ enum Command {
     Stress(StressArgs),
     /// Combine `stress --json` shard reports into the unsharded summary.
     Merge(MergeArgs),
+    /// Time the controller, plant and certificate on this machine (a few seconds).
+    Bench(BenchArgs),
+}
+
+#[derive(Args)]
+pub(crate) struct BenchArgs {
+    #[command(flatten)]
+    config: ConfigArg,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
 }
 
 /// Selection rule on the command line.
@@ -100,6 +111,7 @@ pub fn run() -> Result<ExitCode> {
         Command::Gen(args) => batch::gen_command(args),
         Command::Stress(args) => batch::stress_command(args),
         Command::Merge(args) => batch::merge_command(args),
+        Command::Bench(args) => bench_command(args),
     }
 }
 
@@ -120,4 +132,27 @@ pub(crate) fn write_file(path: &Path, contents: &[u8]) -> Result<()> {
 pub(crate) fn map_label(map: &Map, path: &Path) -> String {
     let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     map.display_name(&stem).to_owned()
+}
+
+fn bench_command(args: BenchArgs) -> Result<ExitCode> {
+    let config = args.config.load()?;
+    let b = hybridnav::bench::quick_bench(&config);
+    if args.json {
+        emit(&format!("{}\n", serde_json::to_string(&b)?))?;
+    } else {
+        emit(&format!(
+            "fuzzy inference     {:8.1} ns\nattraction step     {:8.1} ns\navoidance step      {:8.1} ns\nhybrid step (30)    {:8.1} ns\nselection (100)     {:8.1} ns\nselection (100000)  {:8.1} ns\nplant step (30)     {:8.2} µs\nbare rapier (30)    {:8.2} µs\ncertificate step    {:8.1} ns\nepisode             {:8.0} steps/s\n",
+            b.fuzzy_step_ns,
+            b.attraction_step_ns,
+            b.avoidance_step_ns,
+            b.hybrid_step_ns,
+            b.selection_ns_100,
+            b.selection_ns_100000,
+            b.physics_step_us,
+            b.bare_physics_step_us,
+            b.certificate_step_ns,
+            b.episode_steps_per_s
+        ))?;
+    }
+    Ok(ExitCode::SUCCESS)
 }

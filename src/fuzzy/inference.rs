@@ -1,6 +1,6 @@
 //! Zero-order Sugeno inference, eq. (5)–(6), over the 5×7 rule base.
 
-use super::membership::{even_spacing, memberships};
+use super::membership::{EvenSets, even_spacing, memberships};
 use super::rules::{ANGLE_SETS, DISTANCE_SETS, RuleTable};
 use crate::config::{FuzzyConfig, TNorm};
 use crate::math::Real;
@@ -11,15 +11,14 @@ use crate::robot::WheelSpeeds;
 pub struct SugenoInference {
     d_centres: [Real; DISTANCE_SETS],
     d_sigma: Real,
-    d_spacing: Option<Real>,
     phi_centres: [Real; ANGLE_SETS],
     phi_sigma: Real,
-    phi_spacing: Option<Real>,
     /// y_ij of Table 1 in m/s.
     right: [[Real; ANGLE_SETS]; DISTANCE_SETS],
     /// z_ij of Table 2 in m/s.
     left: [[Real; ANGLE_SETS]; DISTANCE_SETS],
     t_norm: TNorm,
+    even: Option<(EvenSets<DISTANCE_SETS>, EvenSets<ANGLE_SETS>)>,
 }
 
 fn table_values(table: &RuleTable, levels: &[Real; 5], scale: Real) -> [[Real; ANGLE_SETS]; DISTANCE_SETS] {
@@ -32,32 +31,40 @@ impl SugenoInference {
         Self {
             d_centres: config.distance_centres,
             d_sigma: config.distance_sigma,
-            d_spacing: even_spacing(&config.distance_centres),
             phi_centres: config.angle_centres,
             phi_sigma: config.angle_sigma,
-            phi_spacing: even_spacing(&config.angle_centres),
             right: table_values(&config.right_table, &config.levels, nav_speed),
             left: table_values(&config.left_table, &config.levels, nav_speed),
             t_norm: config.t_norm,
+            even: match (even_spacing(&config.distance_centres), even_spacing(&config.angle_centres), config.t_norm) {
+                (Some(hd), Some(hp), TNorm::Product) => Some((
+                    EvenSets::new(&config.distance_centres, hd, config.distance_sigma),
+                    EvenSets::new(&config.angle_centres, hp, config.angle_sigma),
+                )),
+                _ => None,
+            },
         }
     }
 
-    /// Whether the two-`exp` recurrence and the bilinear form are used (product t-norm and
-    /// evenly spaced sets); otherwise every strength is evaluated directly.
+    /// Whether the one-`exp`-per-input form and the bilinear sums are used (product t-norm
+    /// and evenly spaced sets); otherwise every strength is evaluated directly.
     pub fn uses_fast_path(&self) -> bool {
-        self.t_norm == TNorm::Product && self.d_spacing.is_some() && self.phi_spacing.is_some()
+        self.even.is_some()
     }
 
-    /// (VR, VL) for inputs `d` [m] and `phi` [rad], already clamped to their domains.
+    /// (VR, VL) for inputs `d` [m] and `phi` [rad], each clamped to its sets' domain.
     ///
     /// eq. (5)–(6): VR = Σ wᵢⱼ yᵢⱼ / Σ wᵢⱼ, VL = Σ wᵢⱼ zᵢⱼ / Σ wᵢⱼ. With the product t-norm
     /// wᵢⱼ = μAᵢ(d)·μBⱼ(φ) is an outer product, so each sum is the bilinear form μd·Y·μφ.
     #[inline]
     pub fn evaluate(&self, d: Real, phi: Real) -> WheelSpeeds {
-        let mut mu_d = [0.0; DISTANCE_SETS];
-        let mut mu_phi = [0.0; ANGLE_SETS];
-        memberships(d, &self.d_centres, self.d_sigma, self.d_spacing, &mut mu_d);
-        memberships(phi, &self.phi_centres, self.phi_sigma, self.phi_spacing, &mut mu_phi);
+        if let Some((d_sets, phi_sets)) = &self.even {
+            return self.bilinear(&d_sets.scaled(d), &phi_sets.scaled(phi));
+        }
+        let d = d.clamp(self.d_centres[0], self.d_centres[DISTANCE_SETS - 1]);
+        let phi = phi.clamp(self.phi_centres[0], self.phi_centres[ANGLE_SETS - 1]);
+        let mu_d = memberships(d, &self.d_centres, self.d_sigma);
+        let mu_phi = memberships(phi, &self.phi_centres, self.phi_sigma);
         match self.t_norm {
             TNorm::Product => self.bilinear(&mu_d, &mu_phi),
             TNorm::Min => self.min_strengths(&mu_d, &mu_phi),

@@ -14,38 +14,10 @@ pub fn sigma_for_spacing(spacing: Real) -> Real {
     spacing / (2.0 * (2.0 * std::f64::consts::LN_2).sqrt())
 }
 
-/// Memberships of `x` in `N` Gaussian sets with a common σ, written into `out`.
-///
-/// When the centres are evenly spaced (`spacing` is `Some(h)`), only two `exp` calls are
-/// made: μₖ₊₁ = μₖ·rₖ with rₖ₊₁ = rₖ·q, rₖ = exp(h(x − cₖ)/σ² − h²/(2σ²)), q = exp(−h²/σ²).
-/// Otherwise each membership is evaluated directly.
+/// Memberships of `x` in `N` Gaussian sets with a common σ, each evaluated directly.
 #[inline]
-pub fn memberships<const N: usize>(
-    x: Real,
-    centres: &[Real; N],
-    sigma: Real,
-    spacing: Option<Real>,
-    out: &mut [Real; N],
-) {
-    match spacing {
-        Some(h) => {
-            let inv_var = 1.0 / (sigma * sigma);
-            let e0 = x - centres[0];
-            let mut mu = (-0.5 * e0 * e0 * inv_var).exp();
-            let mut ratio = ((h * e0 - 0.5 * h * h) * inv_var).exp();
-            let q = (-h * h * inv_var).exp();
-            for slot in out.iter_mut() {
-                *slot = mu;
-                mu *= ratio;
-                ratio *= q;
-            }
-        }
-        None => {
-            for (slot, &c) in out.iter_mut().zip(centres) {
-                *slot = gaussian(x, c, sigma);
-            }
-        }
-    }
+pub fn memberships<const N: usize>(x: Real, centres: &[Real; N], sigma: Real) -> [Real; N] {
+    std::array::from_fn(|k| gaussian(x, centres[k], sigma))
 }
 
 /// `Some(h)` when `centres` are strictly increasing with a common spacing h (relative
@@ -60,4 +32,41 @@ pub fn even_spacing<const N: usize>(centres: &[Real; N]) -> Option<Real> {
     }
     let even = centres.windows(2).all(|w| ((w[1] - w[0]) - h).abs() <= 1e-9 * h);
     even.then_some(h)
+}
+
+/// Evenly spaced Gaussian sets cₖ = c₀ + k·h with a common σ, evaluated up to a common factor.
+///
+/// μₖ(x) = A(x)·ρ(x)ᵏ·Kₖ with A = exp(−(x − c₀)²/(2σ²)), ρ = exp(h·(x − c₀)/σ²) and
+/// Kₖ = exp(−k²h²/(2σ²)). With the product t-norm A is common to every rule of the input and
+/// cancels in the weighted average of eq. (5)–(6), so one `exp` per input is enough.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EvenSets<const N: usize> {
+    first: Real,
+    last: Real,
+    rate: Real,
+    weights: [Real; N],
+}
+
+impl<const N: usize> EvenSets<N> {
+    /// The sets of `centres` (which must be evenly spaced by `spacing`) with width `sigma`.
+    pub fn new(centres: &[Real; N], spacing: Real, sigma: Real) -> Self {
+        let s2 = sigma * sigma;
+        let weights = std::array::from_fn(|k| {
+            let kh = k as Real * spacing;
+            (-0.5 * kh * kh / s2).exp()
+        });
+        Self { first: centres[0], last: centres[N - 1], rate: spacing / s2, weights }
+    }
+
+    /// ρᵏ·Kₖ for x clamped to [c₀, c_{N−1}] (the memberships up to the factor A(x)).
+    #[inline]
+    pub fn scaled(&self, x: Real) -> [Real; N] {
+        let rho = (self.rate * (x.clamp(self.first, self.last) - self.first)).exp();
+        let mut power = 1.0;
+        std::array::from_fn(|k| {
+            let value = power * self.weights[k];
+            power *= rho;
+            value
+        })
+    }
 }

@@ -23,6 +23,7 @@ pub struct RapierPlant {
     max_dw: Real,
     max_dlat: Real,
     contact_tolerance: Real,
+    velocity_resolution: Real,
 }
 
 impl RapierPlant {
@@ -43,12 +44,13 @@ impl RapierPlant {
             .translation(to_glam(start.position()))
             .rotation(start.heading)
             .can_sleep(false)
-            .ccd_enabled(true);
+            .ccd_enabled(p.ccd);
         let collider = ColliderBuilder::ball(rr).mass(p.mass).friction(0.0).restitution(0.0);
         let (robot, robot_collider) = world.insert(body, collider);
         let contact_tolerance = world.integration_parameters.allowed_linear_error();
         Self {
             contact_tolerance,
+            velocity_resolution: p.velocity_resolution,
             world,
             robot,
             robot_collider,
@@ -93,7 +95,7 @@ impl Plant for RapierPlant {
 
     fn step(&mut self, wheels: WheelSpeeds) {
         let (v_cmd, w_cmd) = wheels.to_unicycle(self.wheel_base);
-        let body = &mut self.world.bodies[self.robot];
+        let body = &self.world.bodies[self.robot];
         let heading = body.rotation().angle();
         let forward = Vec2::new(heading.cos(), heading.sin());
         let lateral = Vec2::new(-forward.y, forward.x);
@@ -101,8 +103,15 @@ impl Plant for RapierPlant {
         let dv = (v_cmd - linvel.dot(&forward)).clamp(-self.max_dv, self.max_dv);
         let dlat = (-linvel.dot(&lateral)).clamp(-self.max_dlat, self.max_dlat);
         let dw = (w_cmd - body.angvel()).clamp(-self.max_dw, self.max_dw);
-        body.apply_impulse(to_glam((forward * dv + lateral * dlat) * self.mass), true);
-        body.apply_torque_impulse(self.inertia * dw, true);
+        // NOTE: changes below the motor resolution are not sent. Besides modelling the drive's
+        // finite resolution, this skips rapier's user-modification path (islands update and
+        // broad-phase refit, about 1 µs a step) while the robot cruises unchanged.
+        let resolution = self.velocity_resolution;
+        if dv.abs() > resolution || dlat.abs() > resolution || (dw * self.wheel_base).abs() > resolution {
+            let body = &mut self.world.bodies[self.robot];
+            body.apply_impulse(to_glam((forward * dv + lateral * dlat) * self.mass), true);
+            body.apply_torque_impulse(self.inertia * dw, true);
+        }
         self.world.step();
     }
 

@@ -1,0 +1,98 @@
+//! Controller benches: the fuzzy inference, the attraction step, the avoidance step, action
+//! selection over N obstacles, and the full hybrid step with 30 obstacles.
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use hybridnav::action_selection::SelectionRule;
+use hybridnav::attraction::AttractionController;
+use hybridnav::bench::{AvoidanceBench, fuzzy_inputs, obstacle_set, probe_poses, recorded_poses, scene};
+use hybridnav::math::Vec2;
+use hybridnav::{Config, ControllerKind, HybridController};
+use std::hint::black_box;
+
+fn fuzzy(c: &mut Criterion) {
+    let config = Config::default();
+    let attraction = AttractionController::new(&config);
+    let inputs = fuzzy_inputs(1024, 6);
+    let mut group = c.benchmark_group("fuzzy");
+    let mut i = 0;
+    group.bench_function("inference_35_rules", |b| {
+        b.iter(|| {
+            i = (i + 1) & 1023;
+            let (d, phi) = inputs[i];
+            attraction.inference().evaluate(black_box(d), black_box(phi))
+        })
+    });
+    group.bench_function("inference_35_rules_literal", |b| {
+        b.iter(|| {
+            i = (i + 1) & 1023;
+            let (d, phi) = inputs[i];
+            attraction.inference().evaluate_reference(black_box(d), black_box(phi))
+        })
+    });
+    let map = scene(30, 1);
+    let poses = probe_poses(&map, 1024, 2);
+    let target = map.target.to_vec();
+    group.bench_function("attraction_step", |b| {
+        b.iter(|| {
+            i = (i + 1) & 1023;
+            attraction.command(black_box(poses[i]), target)
+        })
+    });
+    group.finish();
+}
+
+fn avoidance(c: &mut Criterion) {
+    let config = Config::default();
+    let mut bench = AvoidanceBench::new(&config, 3);
+    let mut i = 0;
+    c.bench_function("avoidance_step", |b| {
+        b.iter(|| {
+            i += 1;
+            bench.step(black_box(i))
+        })
+    });
+}
+
+fn selection(c: &mut Criterion) {
+    let config = Config::default();
+    let mut group = c.benchmark_group("selection");
+    for n in [10, 100, 1_000, 10_000, 100_000] {
+        let map = scene(n, 4);
+        let set = obstacle_set(&map, &config);
+        let probes = probe_poses(&map, 1024, 5);
+        let target = map.target.to_vec();
+        let mut i = 0;
+        group.bench_with_input(BenchmarkId::new("proposed", n), &n, |b, _| {
+            b.iter(|| {
+                i = (i + 1) & 1023;
+                let p = probes[i];
+                let heading = Vec2::new(p.heading.cos(), p.heading.sin());
+                set.select(SelectionRule::Proposed, black_box(p.position()), heading, target, None)
+            })
+        });
+    }
+    group.finish();
+}
+
+fn hybrid(c: &mut Criterion) {
+    let config = Config::default();
+    let map = scene(30, 1);
+    let poses = recorded_poses(&map, &config);
+    let set = obstacle_set(&map, &config);
+    let target = map.target.to_vec();
+    let mut controller = HybridController::new(&config, ControllerKind::Hybrid);
+    let mut i = 0;
+    c.bench_function("hybrid_step_30_obstacles", |b| {
+        b.iter(|| {
+            i += 1;
+            if i == poses.len() {
+                i = 0;
+                controller.reset();
+            }
+            controller.step(black_box(poses[i]), target, &set, 0.01)
+        })
+    });
+}
+
+criterion_group!(benches, fuzzy, avoidance, selection, hybrid);
+criterion_main!(benches);

@@ -1,0 +1,27 @@
+//! Whole-episode benches: `maps/paper-fig15.ron`, and 100 sparse stress maps on one thread.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use hybridnav::clutter::{ClutterSpec, Density, generate};
+use hybridnav::episode::{RunSettings, run_map};
+use hybridnav::{Config, ControllerKind, Map};
+use std::hint::black_box;
+
+fn episodes(c: &mut Criterion) {
+    let config = Config::default();
+    let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/paper-fig15.ron");
+    let fig15 = Map::load(&path, config.robot.body_radius).expect("shipped map");
+    let mut group = c.benchmark_group("episode");
+    group.sample_size(20);
+    group.bench_function("paper_fig15", |b| b.iter(|| run_map(black_box(&fig15), &settings, |_| {})));
+    let spec = ClutterSpec::new(20, Density::Sparse, &config);
+    let maps: Vec<Map> = (0..100).map(|s| generate(s, &spec).expect("sparse map")).collect();
+    group.sample_size(10);
+    group.bench_function("sparse_stress_100_maps", |b| {
+        b.iter(|| maps.iter().map(|m| run_map(black_box(m), &settings, |_| {}).steps).sum::<usize>())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, episodes);
+criterion_main!(benches);
