@@ -3,7 +3,7 @@
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use hybridnav::Config;
-use hybridnav::bench::{BareWorld, open_line_scene, probe_poses};
+use hybridnav::bench::{BareWorld, open_line_scene, recorded_poses, scene};
 use hybridnav::certificate::Certificate;
 use hybridnav::plant::{Plant, RapierPlant};
 use hybridnav::robot::WheelSpeeds;
@@ -13,6 +13,8 @@ fn plant(c: &mut Criterion) {
     let config = Config::default();
     let mut group = c.benchmark_group("plant");
     for n in [30, 300, 3_000] {
+        // NOTE: both worlds move the robot straight along a free diagonal: no contact, so the
+        // difference is our wheel model alone.
         let map = open_line_scene(n, 1, 0.1);
         let mut ours = RapierPlant::new(&config, map.start, &map.obstacles);
         let straight = WheelSpeeds { right: 0.0707, left: 0.0707 };
@@ -21,14 +23,16 @@ fn plant(c: &mut Criterion) {
         });
         let mut bare = BareWorld::new(&map, &config);
         group.bench_with_input(BenchmarkId::new("bare_rapier", n), &n, |b, _| b.iter(|| bare.step()));
-        let path: Vec<_> = probe_poses(&map, 4096, 7).iter().map(|p| p.position()).collect();
-        let mut certificate =
-            Certificate::new(&map.obstacles, config.robot.body_radius, config.selection.safety_margin, path[0]);
+        // NOTE: the certificate replays a real run through clutter, so that near passes, where
+        // clearance is measured exactly, are in the mix.
+        let cluttered = scene(n, 1);
+        let path: Vec<_> = recorded_poses(&cluttered, &config).iter().map(|p| p.position()).collect();
+        let (rr, delta) = (config.robot.body_radius, config.selection.safety_margin);
+        let mut certificate = Certificate::new(&cluttered.obstacles, rr, delta, path[0]);
         let mut i = 0;
         group.bench_with_input(BenchmarkId::new("certificate", n), &n, |b, _| {
             b.iter(|| {
-                i = (i + 1) & 4095;
-                // NOTE: consecutive probes are far apart, the worst case (every step measured exactly).
+                i = (i + 1) % path.len();
                 certificate.observe(black_box(i as f64 * 0.01), path[i])
             })
         });
