@@ -174,7 +174,8 @@ impl BareWorld {
             .translation(to_glam(map.start.position()))
             .linvel(to_glam(crate::math::Vec2::new(0.05, 0.05)))
             .can_sleep(false)
-            .ccd_enabled(config.plant.ccd);
+            .ccd_enabled(config.plant.ccd)
+            .soft_ccd_prediction(config.plant.soft_ccd_distance);
         let _ = world.insert(body, ColliderBuilder::ball(config.robot.body_radius).mass(config.plant.mass));
         Self { world }
     }

@@ -29,6 +29,98 @@ pub struct Config {
     pub plant: PlantConfig,
     /// Episode limits and outcome thresholds (SPEC §7).
     pub episode: EpisodeConfig,
+    /// Which path follower tracks the limit cycle, and the PID baseline's gains.
+    pub tracking: TrackingConfig,
+    /// Disturbances and model mismatch (all off by default).
+    pub disturbance: DisturbanceConfig,
+}
+
+/// The path follower used during avoidance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Tracker {
+    /// The paper's sliding-mode law, eq. (18)–(21).
+    #[default]
+    Smc,
+    /// The PID baseline of [`crate::pid_tracker`].
+    Pid,
+}
+
+impl Tracker {
+    /// `"smc"` or `"pid"`.
+    pub fn label(self) -> &'static str {
+        match self {
+            Tracker::Smc => "smc",
+            Tracker::Pid => "pid",
+        }
+    }
+}
+
+/// Tracker choice and PID gains.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrackingConfig {
+    /// `smc` (default) or `pid`.
+    pub tracker: Tracker,
+    /// Gains of the PID baseline.
+    pub pid: PidConfig,
+}
+
+/// Gains of the PID path follower.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PidConfig {
+    /// Proportional gain on xe [1/s].
+    pub kp_x: Real,
+    /// Integral gain on xe [1/s²].
+    pub ki_x: Real,
+    /// Derivative gain on xe [–].
+    pub kd_x: Real,
+    /// Gain on vr·ye [rad/m²].
+    pub kp_y: Real,
+    /// Proportional gain on αe [1/s].
+    pub kp_alpha: Real,
+    /// Integral gain on αe [1/s²].
+    pub ki_alpha: Real,
+    /// Derivative gain on αe [–].
+    pub kd_alpha: Real,
+    /// Anti-windup bound on both integrals.
+    pub integral_limit: Real,
+}
+
+impl Default for PidConfig {
+    fn default() -> Self {
+        // NOTE: tuned on sparse stress maps to about the sliding-mode law's response: xe decays
+        // with a 0.25 s time constant, ye is turned into heading at 1 rad per 2 mm at 0.1 m/s.
+        Self {
+            kp_x: 4.0,
+            ki_x: 0.5,
+            kd_x: 0.05,
+            kp_y: 5000.0,
+            kp_alpha: 6.0,
+            ki_alpha: 0.5,
+            kd_alpha: 0.02,
+            integral_limit: 0.2,
+        }
+    }
+}
+
+/// Disturbances and model mismatch; every field 0 (or `None`) is off.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct DisturbanceConfig {
+    /// Gaussian wheel noise, σ as a fraction of the command, drawn each physics step.
+    pub wheel_noise: Real,
+    /// Constant bias of the right wheel, as a fraction of its command.
+    pub wheel_bias: Real,
+    /// The plant's wheel base is (1 + this) × the controller's.
+    pub wheelbase_mismatch: Real,
+    /// First-order actuator lag τ [s].
+    pub actuator_lag: Real,
+    /// Gaussian noise on the measured position, σ [m].
+    pub pose_noise: Real,
+    /// Control period [s] (a multiple of the physics step; `None` = every step).
+    pub control_period: Option<Real>,
 }
 
 /// Khepera II geometry and wheel limits (SPEC §1).
@@ -222,6 +314,10 @@ pub struct PlantConfig {
     /// wheel limit a step moves 3 mm against bodies ≥ 9 cm across, and rapier's speculative
     /// contacts already stop it (tested at the 1 m/s hardware limit); CCD costs ~0.6 µs a step.
     pub ccd: bool,
+    /// rapier's soft-CCD prediction distance for the robot [m]: contacts are predicted this
+    /// far ahead, so that a step at the 1 m/s hardware limit (1 cm) cannot sink into an
+    /// obstacle before the solver sees it.
+    pub soft_ccd_distance: Real,
     /// Motor command resolution [m/s]: wheel-speed corrections smaller than this are not
     /// applied (Khepera II's own speed unit is 8 mm/s).
     pub velocity_resolution: Real,
@@ -241,6 +337,7 @@ impl Default for PlantConfig {
             max_lateral_accel: 5.0,
             length_unit: 0.01,
             ccd: false,
+            soft_ccd_distance: 0.01,
             velocity_resolution: 1e-4,
         }
     }
@@ -334,11 +431,59 @@ impl Config {
         positive("plant.max_lateral_accel", p.max_lateral_accel)?;
         positive("plant.length_unit", p.length_unit)?;
         finite("plant.velocity_resolution", p.velocity_resolution)?;
+        finite("plant.soft_ccd_distance", p.soft_ccd_distance)?;
         let e = &self.episode;
         positive("episode.goal_tolerance", e.goal_tolerance)?;
         positive("episode.time_limit", e.time_limit)?;
         positive("episode.stuck_window", e.stuck_window)?;
         finite("episode.stuck_progress", e.stuck_progress)?;
+        let d = &self.disturbance;
+        for (field, value) in [
+            ("disturbance.wheel_noise", d.wheel_noise),
+            ("disturbance.actuator_lag", d.actuator_lag),
+            ("disturbance.pose_noise", d.pose_noise),
+        ] {
+            finite(field, value)?;
+            if value < 0.0 {
+                return Err(ConfigError::Negative { field, value });
+            }
+        }
+        finite("disturbance.wheel_bias", d.wheel_bias)?;
+        finite("disturbance.wheelbase_mismatch", d.wheelbase_mismatch)?;
+        if d.wheelbase_mismatch <= -1.0 {
+            return Err(ConfigError::Inconsistent("disturbance.wheelbase_mismatch must be > -1"));
+        }
+        if let Some(period) = d.control_period {
+            positive("disturbance.control_period", period)?;
+            if period < p.time_step {
+                return Err(ConfigError::Inconsistent("disturbance.control_period is shorter than plant.time_step"));
+            }
+        }
+        let pid = &self.tracking.pid;
+        for (field, value) in [
+            ("tracking.pid.kp_x", pid.kp_x),
+            ("tracking.pid.ki_x", pid.ki_x),
+            ("tracking.pid.kd_x", pid.kd_x),
+            ("tracking.pid.kp_y", pid.kp_y),
+            ("tracking.pid.kp_alpha", pid.kp_alpha),
+            ("tracking.pid.ki_alpha", pid.ki_alpha),
+            ("tracking.pid.kd_alpha", pid.kd_alpha),
+            ("tracking.pid.integral_limit", pid.integral_limit),
+        ] {
+            finite(field, value)?;
+        }
+        // NOTE: bounds that keep a run finite: a 10 µs–0.1 s step, at most 10⁵ s of sim time.
+        if !(1e-5..=0.1).contains(&p.time_step) {
+            return Err(ConfigError::OutOfRange { field: "plant.time_step", value: p.time_step, min: 1e-5, max: 0.1 });
+        }
+        if e.time_limit > 1e5 {
+            return Err(ConfigError::OutOfRange {
+                field: "episode.time_limit",
+                value: e.time_limit,
+                min: 0.0,
+                max: 1e5,
+            });
+        }
         if p.time_step > e.time_limit {
             return Err(ConfigError::Inconsistent("plant.time_step is longer than episode.time_limit"));
         }
@@ -348,7 +493,7 @@ impl Config {
     /// Parses RON text (`origin` names the file in messages) and validates it.
     pub fn from_ron_str(text: &str, origin: &str) -> Result<Self, crate::error::LoadError> {
         let config: Config = crate::error::parse_ron(text, origin)?;
-        config.validate().map_err(|source| crate::error::LoadError::Config { origin: origin.to_owned(), source })?;
+        config.validate().map_err(|problem| crate::error::LoadError::Config { origin: origin.to_owned(), problem })?;
         Ok(config)
     }
 

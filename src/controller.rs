@@ -3,9 +3,10 @@
 
 use crate::action_selection::{ObstacleSet, SelectionRule};
 use crate::attraction::AttractionController;
-use crate::config::{Config, SlidingModeConfig};
+use crate::config::{Config, PidConfig, SlidingModeConfig, Tracker};
 use crate::limit_cycle::{Direction, LimitCycle, choose_direction};
 use crate::math::{Pose, Real, Vec2};
+use crate::pid_tracker::{PidState, pid_law};
 use crate::robot::WheelSpeeds;
 use crate::sliding_mode::{TrackingError, sliding_mode_law};
 use serde::{Deserialize, Serialize};
@@ -75,6 +76,8 @@ pub struct Avoidance {
     pub cycle: LimitCycle,
     /// Virtual target pr (§4.2.2).
     pub virtual_target: Vec2,
+    /// The PID baseline's integrals (unused by the sliding-mode law).
+    pub pid: PidState,
 }
 
 /// The hybrid controller with its small state (active avoidance).
@@ -84,6 +87,8 @@ pub struct HybridController {
     kind: ControllerKind,
     rule: SelectionRule,
     gains: SlidingModeConfig,
+    tracker: Tracker,
+    pid_gains: PidConfig,
     cruise_speed: Real,
     omega0: Option<Real>,
     wheel_base: Real,
@@ -138,6 +143,8 @@ impl HybridController {
             kind,
             rule: config.selection.rule,
             gains: config.sliding_mode.clone(),
+            tracker: config.tracking.tracker,
+            pid_gains: config.tracking.pid.clone(),
             cruise_speed: config.limit_cycle.cruise_speed,
             omega0: config.limit_cycle.omega0,
             wheel_base: config.robot.wheel_base,
@@ -187,7 +194,7 @@ impl HybridController {
 
     /// Starts tracking `cycle` with the virtual target at `virtual_target`.
     pub fn start_avoidance(&mut self, obstacle: usize, cycle: LimitCycle, virtual_target: Vec2) {
-        self.avoidance = Some(Avoidance { obstacle, cycle, virtual_target });
+        self.avoidance = Some(Avoidance { obstacle, cycle, virtual_target, pid: PidState::default() });
     }
 
     /// One control step: robot at `pose`, heading for `target` among `obstacles`; `dt` is
@@ -224,7 +231,10 @@ impl HybridController {
                 let gate = if self.gains.heading_gate { error.alpha_e.cos().max(0.0) } else { 1.0 };
                 let reference = reference.scaled(gate);
                 let scale = if self.gains.dimensionless_surface { active.cycle.surface_scale() } else { 1.0 };
-                let (v, w) = sliding_mode_law(error, &reference, &self.gains, scale);
+                let (v, w) = match self.tracker {
+                    Tracker::Smc => sliding_mode_law(error, &reference, &self.gains, scale),
+                    Tracker::Pid => pid_law(error, &reference, &self.pid_gains, &mut active.pid, dt),
+                };
                 active.virtual_target = active.cycle.advance(active.virtual_target, dt * gate);
                 ControlOutput {
                     wheels: WheelSpeeds::from_unicycle(v, w, self.wheel_base).saturate(self.wheel_speed_max),

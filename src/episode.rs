@@ -4,6 +4,7 @@ use crate::action_selection::{ObstacleSet, SelectionRule};
 use crate::certificate::{Certificate, CertificateReport, Verdict};
 use crate::config::Config;
 use crate::controller::{ControlOutput, ControllerKind, HybridController, Mode};
+use crate::disturbance::Disturbance;
 use crate::map::Map;
 use crate::math::{Pose, Real};
 use crate::plant::{KinematicPlant, Plant, RapierPlant};
@@ -73,6 +74,8 @@ pub struct EpisodeResult {
     pub max_wheel_accel: Real,
     /// Largest tracking error ‖(xe, ye)‖ during avoidance [m].
     pub max_tracking_error_m: Real,
+    /// Mean tracking error ‖(xe, ye)‖ over the avoidance steps [m] (0 without avoidance).
+    pub mean_tracking_error_m: Real,
     /// Mean wall-clock time of one controller step [ns] (not deterministic).
     pub controller_step_ns: Real,
     /// The clearance certificate.
@@ -105,6 +108,8 @@ pub struct RunSettings {
     pub controller: ControllerKind,
     /// Plant.
     pub plant: PlantKind,
+    /// Seed of this run's disturbance noise.
+    pub noise_seed: u64,
 }
 
 impl RunSettings {
@@ -113,7 +118,7 @@ impl RunSettings {
         if let Some(rule) = rule {
             config.selection.rule = rule;
         }
-        Self { config, controller, plant: PlantKind::Rapier }
+        Self { config, controller, plant: PlantKind::Rapier, noise_seed: 0 }
     }
 }
 
@@ -126,7 +131,8 @@ pub fn run_map(map: &Map, settings: &RunSettings, observe: impl FnMut(&StepRecor
             run_loop(&mut plant, map, settings, observe)
         }
         PlantKind::Kinematic => {
-            let mut plant = KinematicPlant::new(map.start, c.robot.wheel_base, c.plant.time_step);
+            let wheel_base = c.robot.wheel_base * (1.0 + c.disturbance.wheelbase_mismatch);
+            let mut plant = KinematicPlant::new(map.start, wheel_base, c.plant.time_step);
             run_loop(&mut plant, map, settings, observe)
         }
     }
@@ -157,6 +163,8 @@ pub fn run_loop<P: Plant>(
     let mut controller = HybridController::new(c, settings.controller);
     let mut certificate = Certificate::new(&map.obstacles, rr, c.selection.safety_margin, map.start.position());
     let dt = plant.time_step();
+    let mut disturbance = Disturbance::new(&c.disturbance, settings.noise_seed);
+    let period = c.disturbance.control_period.map_or(1, |p| ((p / dt).round() as usize).max(1));
     let max_steps = (c.episode.time_limit / dt).ceil() as usize;
     let stuck_steps = ((c.episode.stuck_window / dt).round() as usize).max(1);
 
@@ -168,6 +176,7 @@ pub fn run_loop<P: Plant>(
     let mut last: Option<ControlOutput> = None;
     let mut max_accel: Real = 0.0;
     let mut max_tracking: Real = 0.0;
+    let (mut tracking_sum, mut tracking_steps) = (0.0, 0usize);
     let mut controller_ns = 0u128;
     let mut steps = 0;
     let outcome = loop {
@@ -188,9 +197,16 @@ pub fn run_loop<P: Plant>(
             }
             best_at_checkpoint = best;
         }
-        let started = Instant::now();
-        let control = controller.step(pose, target, &obstacles, dt);
-        controller_ns += started.elapsed().as_nanos();
+        let control = match last {
+            Some(held) if steps % period != 0 => held,
+            _ => {
+                let seen = disturbance.measure(pose);
+                let started = Instant::now();
+                let control = controller.step(seen, target, &obstacles, dt * period as Real);
+                controller_ns += started.elapsed().as_nanos();
+                control
+            }
+        };
         if let Some(prev) = last {
             if prev.mode != control.mode {
                 switches += 1;
@@ -205,8 +221,10 @@ pub fn run_loop<P: Plant>(
         }
         if let Some(e) = control.tracking {
             max_tracking = max_tracking.max(e.distance());
+            tracking_sum += e.distance();
+            tracking_steps += 1;
         }
-        plant.step(control.wheels);
+        plant.step(disturbance.actuate(control.wheels, dt));
         steps += 1;
         let time = steps as Real * dt;
         let next = plant.pose();
@@ -231,7 +249,8 @@ pub fn run_loop<P: Plant>(
         mode_switches: switches,
         max_wheel_accel: max_accel,
         max_tracking_error_m: max_tracking,
-        controller_step_ns: if steps > 0 { controller_ns as Real / steps as Real } else { 0.0 },
+        mean_tracking_error_m: if tracking_steps > 0 { tracking_sum / tracking_steps as Real } else { 0.0 },
+        controller_step_ns: if steps > 0 { controller_ns as Real * period as Real / steps as Real } else { 0.0 },
         certificate: *certificate.report(),
     }
 }

@@ -7,7 +7,7 @@ use thiserror::Error;
 #[derive(Debug, Error, PartialEq)]
 pub enum ConfigError {
     /// A value that must be a finite positive number.
-    #[error("{field} must be finite and > 0 (got {value})")]
+    #[error("{field} must be finite and > 0 (got {value:?})")]
     NotPositive {
         /// Dotted field path.
         field: &'static str,
@@ -15,12 +15,32 @@ pub enum ConfigError {
         value: Real,
     },
     /// A value that must be finite.
-    #[error("{field} must be finite (got {value})")]
+    #[error("{field} must be finite (got {value:?})")]
     NotFinite {
         /// Dotted field path.
         field: &'static str,
         /// The rejected value.
         value: Real,
+    },
+    /// A value that must not be negative.
+    #[error("{field} must be >= 0 (got {value:?})")]
+    Negative {
+        /// Dotted field path.
+        field: &'static str,
+        /// The rejected value.
+        value: Real,
+    },
+    /// A value outside the range the tool accepts.
+    #[error("{field} must lie in [{min:?}, {max:?}] (got {value:?})")]
+    OutOfRange {
+        /// Dotted field path.
+        field: &'static str,
+        /// The rejected value.
+        value: Real,
+        /// Smallest accepted.
+        min: Real,
+        /// Largest accepted.
+        max: Real,
     },
     /// Membership centres that do not span a domain.
     #[error("{field} must be strictly increasing (the domain is empty or inverted)")]
@@ -70,6 +90,16 @@ pub enum MapError {
         /// Obstacle radius.
         radius: Real,
     },
+    /// A number that is not finite, or beyond the extent the tool handles.
+    #[error("{} = {value:?} is out of range (finite, |value| <= 1e6 m, radius > 0)", match index { Some(i) => format!("obstacle {i}: {field}"), None => field.to_string() })]
+    OutOfRange {
+        /// The field.
+        field: &'static str,
+        /// Obstacle index, for an obstacle's field.
+        index: Option<usize>,
+        /// The value.
+        value: Real,
+    },
     /// More obstacles than the tool accepts.
     #[error("{count} obstacles: at most {max} are accepted")]
     TooManyObstacles {
@@ -84,12 +114,12 @@ pub enum MapError {
 #[derive(Debug, Error)]
 pub enum LoadError {
     /// The file could not be read.
-    #[error("{path}: cannot read: {source}")]
+    #[error("{path}: cannot read: {error}")]
     Io {
         /// The file.
         path: String,
         /// The OS error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// RON syntax, a missing or unknown field, a wrong type or an out-of-range number.
     #[error("{origin}:{line}:{column}: {message}")]
@@ -104,27 +134,27 @@ pub enum LoadError {
         message: String,
     },
     /// A config that parsed but is invalid.
-    #[error("{origin}: invalid config: {source}")]
+    #[error("{origin}: invalid config: {problem}")]
     Config {
         /// The file.
         origin: String,
         /// The invalid value.
-        source: ConfigError,
+        problem: ConfigError,
     },
     /// A map that parsed but is impossible.
-    #[error("{origin}: invalid map: {source}")]
+    #[error("{origin}: invalid map: {problem}")]
     Map {
         /// The file.
         origin: String,
         /// The impossible arrangement.
-        source: MapError,
+        problem: MapError,
     },
 }
 
 /// Reads a file as UTF-8 text; binary content is a [`LoadError::Syntax`] at the first bad byte.
 pub fn read_text(path: &std::path::Path) -> Result<String, LoadError> {
     let origin = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| LoadError::Io { path: origin.clone(), source })?;
+    let bytes = std::fs::read(path).map_err(|error| LoadError::Io { path: origin.clone(), error })?;
     String::from_utf8(bytes).map_err(|e| {
         let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let line = valid.iter().filter(|&&b| b == b'\n').count() + 1;

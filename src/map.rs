@@ -19,6 +19,10 @@ use std::path::Path;
 /// The most obstacles a map may hold.
 pub const MAX_OBSTACLES: usize = 1_000_000;
 
+/// The largest |coordinate| and radius a map may use [m]: far beyond any robot arena, and
+/// small enough that distances stay exact in f64.
+pub const MAX_EXTENT: Real = 1e6;
+
 /// A target point [m].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -78,15 +82,43 @@ pub(crate) fn positive<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Rea
     }
 }
 
+/// A finite value with |value| ≤ [`MAX_EXTENT`].
+fn check_extent(field: &'static str, index: Option<usize>, value: Real) -> Result<(), MapError> {
+    if value.is_finite() && value.abs() <= MAX_EXTENT {
+        Ok(())
+    } else {
+        Err(MapError::OutOfRange { field, index, value })
+    }
+}
+
 impl Map {
-    /// Checks what parsing cannot: the robot's body (radius `body_radius`) at the start and the
-    /// target point lie outside every obstacle; the obstacle count is bounded.
+    /// Checks what parsing cannot (and, for maps built in code, what it can): every number
+    /// finite and within ±[`MAX_EXTENT`], radii > 0, the robot's body (radius `body_radius`) at
+    /// the start and the target point outside every obstacle, the obstacle count bounded.
     pub fn validate(&self, body_radius: Real) -> Result<(), MapError> {
         if self.obstacles.len() > MAX_OBSTACLES {
             return Err(MapError::TooManyObstacles { count: self.obstacles.len(), max: MAX_OBSTACLES });
         }
         let start = self.start.position();
         let target = self.target.to_vec();
+        let values = [
+            ("start.x", self.start.x),
+            ("start.y", self.start.y),
+            ("start.heading", self.start.heading),
+            ("target.x", target.x),
+            ("target.y", target.y),
+        ];
+        for (field, value) in values {
+            check_extent(field, None, value)?;
+        }
+        for (index, o) in self.obstacles.iter().enumerate() {
+            for (field, value) in [("x", o.x), ("y", o.y), ("radius", o.radius)] {
+                check_extent(field, Some(index), value)?;
+            }
+            if o.radius <= 0.0 {
+                return Err(MapError::OutOfRange { field: "radius", index: Some(index), value: o.radius });
+            }
+        }
         for (index, o) in self.obstacles.iter().enumerate() {
             let (ox, oy, radius) = (o.x, o.y, o.radius);
             if (start - o.centre()).norm() <= body_radius + o.radius {
@@ -102,7 +134,7 @@ impl Map {
     /// Parses RON text (`origin` names the file in messages) and validates it.
     pub fn from_ron_str(text: &str, origin: &str, body_radius: Real) -> Result<Self, LoadError> {
         let map: Map = parse_ron(text, origin)?;
-        map.validate(body_radius).map_err(|source| LoadError::Map { origin: origin.to_owned(), source })?;
+        map.validate(body_radius).map_err(|problem| LoadError::Map { origin: origin.to_owned(), problem })?;
         Ok(map)
     }
 

@@ -144,3 +144,42 @@ pub fn plot_surface(points: &[SurfacePoint], resolution: usize) -> Result<String
     }
     Ok(svg)
 }
+
+/// Success rate against level, one line per tracker, as SVG.
+pub fn plot_sweep(report: &crate::sweep::SweepReport) -> Result<String, PlotError> {
+    let levels: Vec<Real> = report.rows.iter().map(|r| r.level).collect();
+    let (lo, hi) = levels.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), &l| (a.min(l), b.max(l)));
+    let (lo, hi) = if hi > lo { (lo, hi) } else { (lo - 1.0, hi + 1.0) };
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (720, 480)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(format!("success rate against {}", report.param.label()), ("sans-serif", 18))
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(48)
+            .build_cartesian_2d(lo..hi, 0.0..100.0)
+            .map_err(err)?;
+        chart.configure_mesh().x_desc(report.param.label()).y_desc("success [%]").draw().map_err(err)?;
+        let colours = [RGBColor(30, 90, 220), RGBColor(220, 60, 40), RGBColor(40, 160, 60)];
+        for (k, (tracker, _)) in report.first_level_below_95.iter().enumerate() {
+            let colour = colours[k % colours.len()];
+            let points: Vec<(Real, Real)> = report
+                .rows
+                .iter()
+                .filter(|r| &r.tracker == tracker)
+                .map(|r| (r.level, 100.0 * r.success_rate))
+                .collect();
+            chart
+                .draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))
+                .map_err(err)?
+                .label(tracker.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+            chart.draw_series(points.iter().map(|&p| Circle::new(p, 4, colour.filled()))).map_err(err)?;
+        }
+        chart.configure_series_labels().background_style(WHITE).border_style(BLACK).draw().map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}

@@ -14,6 +14,10 @@ mod clutter;
 mod config;
 /// Tables 1–2, the sign check, the fast inference path against eq. (5)–(6).
 mod fuzzy_tables;
+/// Hostile input: the corpus, generated files, mutations.
+mod hostile;
+/// Invariants over random input.
+mod invariants;
 /// Figure 8 and the direction rule of eq. (8)–(9).
 mod limit_cycle;
 /// Figures 13–14: proposed against standard on the paper's scene.

@@ -1,14 +1,16 @@
 //! `gen`, `stress` and `merge`: random clutter at scale.
 
-use super::{ConfigArg, Controller, Selection, emit, write_file};
+use super::{ConfigArg, Controller, DisturbanceArgs, Selection, emit, write_file};
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use hybridnav::action_selection::SelectionRule;
 use hybridnav::clutter::{ClutterSpec, Density, generate};
+use hybridnav::config::Tracker;
 use hybridnav::episode::RunSettings;
 use hybridnav::stress::shrink::write_failure;
 use hybridnav::stress::summary::BatchSettings;
 use hybridnav::stress::{Shard, StressReport, StressSpec, run_batch};
+use hybridnav::sweep::{SweepParam, run_sweep};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -92,6 +94,8 @@ pub(crate) struct StressArgs {
     /// Shard count N for an index taken from the environment.
     #[arg(long, value_name = "N")]
     shard_count: Option<usize>,
+    #[command(flatten)]
+    disturbance: DisturbanceArgs,
 }
 
 #[derive(Args)]
@@ -124,7 +128,7 @@ fn resolve_shard(args: &StressArgs) -> Result<Shard> {
 }
 
 pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
-    let config = args.config.load()?;
+    let config = args.disturbance.apply(args.config.load()?)?;
     if args.maps == 0 {
         bail!("--maps must be at least 1");
     }
@@ -212,4 +216,107 @@ pub(crate) fn merge_command(args: MergeArgs) -> Result<ExitCode> {
         emit(&format!("{}\n", merged.to_text()))?;
     }
     Ok(if merged.summary.collisions > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
+}
+
+/// The swept parameter on the command line.
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum SweepParamArg {
+    /// σ of the wheel noise (fraction).
+    WheelNoise,
+    /// Right-wheel bias (fraction).
+    WheelBias,
+    /// Wheel-base mismatch (fraction).
+    WheelbaseMismatch,
+    /// Actuator lag [s].
+    ActuatorLag,
+    /// Pose noise [m].
+    PoseNoise,
+    /// Control period [s] (0 = every physics step).
+    ControlPeriod,
+}
+
+impl From<SweepParamArg> for SweepParam {
+    fn from(p: SweepParamArg) -> Self {
+        match p {
+            SweepParamArg::WheelNoise => SweepParam::WheelNoise,
+            SweepParamArg::WheelBias => SweepParam::WheelBias,
+            SweepParamArg::WheelbaseMismatch => SweepParam::WheelbaseMismatch,
+            SweepParamArg::ActuatorLag => SweepParam::ActuatorLag,
+            SweepParamArg::PoseNoise => SweepParam::PoseNoise,
+            SweepParamArg::ControlPeriod => SweepParam::ControlPeriod,
+        }
+    }
+}
+
+#[derive(Args)]
+pub(crate) struct SweepArgs {
+    /// The disturbance parameter to sweep.
+    #[arg(long, value_enum)]
+    param: SweepParamArg,
+    /// Comma-separated levels, e.g. 0,0.05,0.1,0.2,0.4.
+    #[arg(long, value_delimiter = ',', required = true, allow_negative_numbers = true)]
+    levels: Vec<f64>,
+    /// Comma-separated trackers.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "smc,pid")]
+    trackers: Vec<super::TrackerArg>,
+    /// Maps per level and tracker.
+    #[arg(long, default_value_t = 200)]
+    maps: usize,
+    /// Base seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Obstacles per map.
+    #[arg(long, default_value_t = 20)]
+    obstacles: usize,
+    /// Obstacle spacing.
+    #[arg(long, value_enum, default_value = "sparse")]
+    density: DensityArg,
+    #[command(flatten)]
+    config: ConfigArg,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "J")]
+    jobs: Option<usize>,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+    /// Draw success rate against level for each tracker to this SVG file.
+    #[arg(long, value_name = "FILE.svg")]
+    plot: Option<PathBuf>,
+}
+
+pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
+    let config = args.config.load()?;
+    if args.maps == 0 {
+        bail!("--maps must be at least 1");
+    }
+    let param: SweepParam = args.param.into();
+    for &level in &args.levels {
+        param
+            .apply(config.clone(), level)
+            .validate()
+            .with_context(|| format!("--levels: {level} is not a valid {}", param.label()))?;
+    }
+    let trackers: Vec<Tracker> = args.trackers.iter().map(|&t| t.into()).collect();
+    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).max(1);
+    let clutter = ClutterSpec::new(args.obstacles, args.density.into(), &config);
+    let settings = RunSettings::new(config, None, hybridnav::ControllerKind::Hybrid);
+    let spec = StressSpec { maps: args.maps, seed: args.seed, clutter, settings, shard: Shard::ALL };
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build().context("cannot start the worker threads")?;
+    let bar = ProgressBar::new((args.maps * args.levels.len() * trackers.len()) as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} episodes, eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let tick = || bar.inc(1);
+    let report = pool.install(|| run_sweep(&spec, param, &args.levels, &trackers, &tick))?;
+    bar.finish_and_clear();
+    if let Some(path) = &args.plot {
+        write_file(path, hybridnav::plot::plot_sweep(&report)?.as_bytes())?;
+    }
+    if args.json {
+        emit(&format!("{}\n", serde_json::to_string(&report)?))?;
+    } else {
+        emit(&report.to_text())?;
+    }
+    Ok(ExitCode::SUCCESS)
 }

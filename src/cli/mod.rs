@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Hybrid fuzzy-sliding mode navigation (Boujelben et al. 2016) on rapier2d, certified by parry2d.
-pub(crate) use batch::{GenArgs, MergeArgs, StressArgs};
+pub(crate) use batch::{GenArgs, MergeArgs, StressArgs, SweepArgs};
 pub(crate) use single::{CheckArgs, RunArgs, SurfaceArgs};
 
 #[derive(Parser)]
@@ -38,6 +38,8 @@ enum Command {
     Merge(MergeArgs),
     /// Time the controller, plant and certificate on this machine (a few seconds).
     Bench(BenchArgs),
+    /// Sweep one disturbance over levels, per tracker, on the same maps.
+    Sweep(SweepArgs),
 }
 
 #[derive(Args)]
@@ -101,6 +103,75 @@ impl ConfigArg {
     }
 }
 
+/// Path follower on the command line.
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum TrackerArg {
+    /// The paper's sliding-mode law.
+    Smc,
+    /// The PID baseline.
+    Pid,
+}
+
+impl From<TrackerArg> for hybridnav::config::Tracker {
+    fn from(t: TrackerArg) -> Self {
+        match t {
+            TrackerArg::Smc => Self::Smc,
+            TrackerArg::Pid => Self::Pid,
+        }
+    }
+}
+
+/// Disturbance and tracker options shared by `run` and `stress`; each overrides the config.
+#[derive(Args)]
+pub(crate) struct DisturbanceArgs {
+    /// Gaussian wheel noise, σ as a fraction of the command.
+    #[arg(long, value_name = "SIGMA")]
+    wheel_noise: Option<f64>,
+    /// Constant right-wheel bias, as a fraction of its command.
+    #[arg(long, value_name = "FRACTION", allow_negative_numbers = true)]
+    wheel_bias: Option<f64>,
+    /// Plant wheel base = (1 + FRACTION) × the controller's.
+    #[arg(long, value_name = "FRACTION", allow_negative_numbers = true)]
+    wheelbase_mismatch: Option<f64>,
+    /// First-order actuator lag τ [s].
+    #[arg(long, value_name = "SECONDS")]
+    actuator_lag: Option<f64>,
+    /// Gaussian noise on the measured position, σ [m].
+    #[arg(long, value_name = "METRES")]
+    pose_noise: Option<f64>,
+    /// Control period [s], a multiple of the physics step.
+    #[arg(long, value_name = "SECONDS")]
+    control_period: Option<f64>,
+    /// Path follower during avoidance.
+    #[arg(long, value_enum)]
+    tracker: Option<TrackerArg>,
+}
+
+impl DisturbanceArgs {
+    /// The config with these options applied, validated again.
+    pub(crate) fn apply(&self, mut config: Config) -> Result<Config> {
+        let d = &mut config.disturbance;
+        let set = |slot: &mut f64, value: Option<f64>| {
+            if let Some(v) = value {
+                *slot = v;
+            }
+        };
+        set(&mut d.wheel_noise, self.wheel_noise);
+        set(&mut d.wheel_bias, self.wheel_bias);
+        set(&mut d.wheelbase_mismatch, self.wheelbase_mismatch);
+        set(&mut d.actuator_lag, self.actuator_lag);
+        set(&mut d.pose_noise, self.pose_noise);
+        if self.control_period.is_some() {
+            d.control_period = self.control_period;
+        }
+        if let Some(t) = self.tracker {
+            config.tracking.tracker = t.into();
+        }
+        config.validate().context("invalid option")?;
+        Ok(config)
+    }
+}
+
 /// Parses the command line and runs the command.
 pub fn run() -> Result<ExitCode> {
     let cli = Cli::parse();
@@ -112,6 +183,7 @@ pub fn run() -> Result<ExitCode> {
         Command::Stress(args) => batch::stress_command(args),
         Command::Merge(args) => batch::merge_command(args),
         Command::Bench(args) => bench_command(args),
+        Command::Sweep(args) => batch::sweep_command(args),
     }
 }
 

@@ -1,6 +1,6 @@
 //! `run`, `check` and `surface`: one map, or the fuzzy controller alone.
 
-use super::{ConfigArg, Controller, Selection, emit, map_label, write_file};
+use super::{ConfigArg, Controller, DisturbanceArgs, Selection, emit, map_label, write_file};
 use anyhow::Result;
 use clap::Args;
 use hybridnav::Map;
@@ -30,6 +30,11 @@ pub(crate) struct RunArgs {
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    disturbance: DisturbanceArgs,
+    /// Seed of the disturbance noise.
+    #[arg(long, default_value_t = 0)]
+    noise_seed: u64,
 }
 
 #[derive(Args)]
@@ -56,9 +61,10 @@ pub(crate) struct SurfaceArgs {
 }
 
 pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
-    let config = args.config.load()?;
+    let config = args.disturbance.apply(args.config.load()?)?;
     let map = Map::load(&args.map, config.robot.body_radius)?;
-    let settings = RunSettings::new(config, args.selection.map(Into::into), args.controller.into());
+    let mut settings = RunSettings::new(config, args.selection.map(Into::into), args.controller.into());
+    settings.noise_seed = args.noise_seed;
     let keep = args.trace.is_some() || args.plot.is_some();
     let mut records: Vec<StepRecord> = Vec::new();
     let result = run_map(&map, &settings, |r| {

@@ -44,7 +44,8 @@ impl RapierPlant {
             .translation(to_glam(start.position()))
             .rotation(start.heading)
             .can_sleep(false)
-            .ccd_enabled(p.ccd);
+            .ccd_enabled(p.ccd)
+            .soft_ccd_prediction(p.soft_ccd_distance);
         let collider = ColliderBuilder::ball(rr).mass(p.mass).friction(0.0).restitution(0.0);
         let (robot, robot_collider) = world.insert(body, collider);
         let contact_tolerance = world.integration_parameters.allowed_linear_error();
@@ -57,7 +58,7 @@ impl RapierPlant {
             mass: p.mass,
             // NOTE: solid disc, I = ½·m·Rr².
             inertia: 0.5 * p.mass * rr * rr,
-            wheel_base: config.robot.wheel_base,
+            wheel_base: config.robot.wheel_base * (1.0 + config.disturbance.wheelbase_mismatch),
             max_dv: p.max_linear_accel * p.time_step,
             max_dw: p.max_angular_accel * p.time_step,
             max_dlat: p.max_lateral_accel * p.time_step,
@@ -68,6 +69,11 @@ impl RapierPlant {
     pub fn velocity(&self) -> (Vec2, Real) {
         let body = &self.world.bodies[self.robot];
         (from_glam(body.linvel()), body.angvel())
+    }
+
+    /// rapier's contact tolerance (its allowed linear error) [m].
+    pub fn contact_tolerance(&self) -> Real {
+        self.contact_tolerance
     }
 
     /// The deepest contact distance of the robot's touching contacts in rapier's last step

@@ -37,6 +37,8 @@ pub struct EpisodeRecord {
     pub steps: usize,
     /// Largest tracking error during avoidance [m].
     pub max_tracking_error_m: f64,
+    /// Mean tracking error during avoidance [m].
+    pub mean_tracking_error_m: f64,
     /// Mean controller step [ns] (wall clock: not part of determinism).
     pub controller_step_ns: f64,
 }
@@ -53,6 +55,7 @@ impl EpisodeRecord {
             min_clearance_m: r.certificate.min_clearance,
             steps: r.steps,
             max_tracking_error_m: r.max_tracking_error_m,
+            mean_tracking_error_m: r.mean_tracking_error_m,
             controller_step_ns: r.controller_step_ns,
         }
     }
@@ -121,6 +124,8 @@ pub fn run_batch(
     settings.config.selection.rule = rule;
     maps.par_iter()
         .map(|(index, map)| {
+            let mut settings = settings.clone();
+            settings.noise_seed = spec.map_seed(*index);
             let result = run_map(map, &settings, |_| {});
             tick();
             EpisodeRecord::new(*index, spec.map_seed(*index), &result)

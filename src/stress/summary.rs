@@ -55,6 +55,8 @@ pub struct Summary {
     pub min_clearance_m: Distribution,
     /// Largest tracking error during avoidance [m], all runs.
     pub max_tracking_error_m: Distribution,
+    /// Mean tracking error during avoidance [m], runs that avoided something.
+    pub mean_tracking_error_m: Distribution,
     /// Mean controller step [ns] per episode (wall clock).
     pub controller_step_ns: Distribution,
 }
@@ -77,6 +79,9 @@ impl Summary {
             sim_time_s: Distribution::of(ok.iter().map(|e| e.sim_time_s).collect()),
             min_clearance_m: Distribution::of(episodes.iter().map(|e| e.min_clearance_m).collect()),
             max_tracking_error_m: Distribution::of(episodes.iter().map(|e| e.max_tracking_error_m).collect()),
+            mean_tracking_error_m: Distribution::of(
+                episodes.iter().filter(|e| e.mean_tracking_error_m > 0.0).map(|e| e.mean_tracking_error_m).collect(),
+            ),
             controller_step_ns: Distribution::of(episodes.iter().map(|e| e.controller_step_ns).collect()),
         }
     }

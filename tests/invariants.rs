@@ -1,0 +1,109 @@
+//! Invariants over random input (proptest): wheel commands stay finite and within the limit,
+//! non-finite input is refused before the controller, the plant never penetrates an obstacle
+//! deeper than rapier's contact tolerance.
+
+use hybridnav::bench::obstacle_set;
+use hybridnav::map::{Map, Point};
+use hybridnav::math::Pose;
+use hybridnav::obstacle::Obstacle;
+use hybridnav::plant::{Plant, RapierPlant};
+use hybridnav::robot::WheelSpeeds;
+use hybridnav::{Config, ControllerKind, HybridController};
+use proptest::prelude::*;
+
+fn coordinate() -> impl Strategy<Value = f64> {
+    prop_oneof![4 => -1.0f64..1.0, 1 => -1e3f64..1e3, 1 => Just(0.0)]
+}
+
+fn pose() -> impl Strategy<Value = Pose> {
+    (coordinate(), coordinate(), -10.0f64..10.0).prop_map(|(x, y, h)| Pose::new(x, y, h))
+}
+
+fn obstacles() -> impl Strategy<Value = Vec<Obstacle>> {
+    proptest::collection::vec(
+        (coordinate(), coordinate(), 1e-6f64..0.2).prop_map(|(x, y, r)| Obstacle::new(x, y, r)),
+        0..25,
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// For every finite input (robot inside obstacles, on the target, far away) the commands
+    /// are finite and within ±wheel_speed_max, step after step.
+    #[test]
+    fn wheel_commands_are_finite_and_within_the_limit(
+        poses in proptest::collection::vec(pose(), 1..30),
+        target in (coordinate(), coordinate()),
+        obstacles in obstacles(),
+        rule in prop_oneof![Just(hybridnav::action_selection::SelectionRule::Proposed), Just(hybridnav::action_selection::SelectionRule::Standard)],
+    ) {
+        let mut config = Config::default();
+        config.selection.rule = rule;
+        let map = Map { name: None, start: poses[0], target: Point { x: target.0, y: target.1 }, obstacles };
+        let set = obstacle_set(&map, &config);
+        let mut controller = HybridController::new(&config, ControllerKind::Hybrid);
+        let limit = config.robot.wheel_speed_max;
+        for p in poses {
+            let out = controller.step(p, map.target.to_vec(), &set, 0.01);
+            let w = out.wheels;
+            prop_assert!(w.right.is_finite() && w.left.is_finite(), "{out:?}");
+            prop_assert!(w.right.abs() <= limit + 1e-12 && w.left.abs() <= limit + 1e-12, "{out:?}");
+        }
+    }
+
+    /// A map with any non-finite number is refused, as RON text and as a value built in code.
+    #[test]
+    fn non_finite_input_is_refused_before_the_controller(field in 0usize..8, bad in prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)]) {
+        let rr = Config::default().robot.body_radius;
+        let mut map = Map { name: None, start: Pose::new(0.0, 0.0, 0.0), target: Point { x: 0.3, y: 0.3 }, obstacles: vec![Obstacle::new(0.15, 0.0, 0.02)] };
+        match field {
+            0 => map.start.x = bad,
+            1 => map.start.y = bad,
+            2 => map.start.heading = bad,
+            3 => map.target.x = bad,
+            4 => map.target.y = bad,
+            5 => map.obstacles[0].x = bad,
+            6 => map.obstacles[0].y = bad,
+            _ => map.obstacles[0].radius = bad,
+        }
+        prop_assert!(map.validate(rr).is_err());
+        let text = map.to_ron_string().unwrap();
+        prop_assert!(Map::from_ron_str(&text, "bad.ron", rr).is_err(), "{text}");
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Driven at random up to the 0.3 m/s wheel limit among random obstacles, the body never
+    /// sinks into one deeper than rapier's contact tolerance.
+    #[test]
+    fn the_plant_never_penetrates_beyond_the_contact_tolerance(
+        obstacles in proptest::collection::vec((-0.3f64..0.3, -0.3f64..0.3, 0.01f64..0.05), 1..12),
+        commands in proptest::collection::vec((-0.3f64..0.3, -0.3f64..0.3), 10),
+    ) {
+        let config = Config::default();
+        let rr = config.robot.body_radius;
+        let obstacles: Vec<Obstacle> = obstacles
+            .into_iter()
+            .map(|(x, y, r)| Obstacle::new(x, y, r))
+            .filter(|o| o.centre().norm() > rr + o.radius + 1e-3)
+            .collect();
+        let mut plant = RapierPlant::new(&config, Pose::new(0.0, 0.0, 0.0), &obstacles);
+        let tolerance = plant.contact_tolerance();
+        for (right, left) in commands {
+            for _ in 0..30 {
+                plant.step(WheelSpeeds { right, left });
+                let p = plant.pose().position();
+                for o in &obstacles {
+                    let depth = (p - o.centre()).norm() - rr - o.radius;
+                    prop_assert!(depth >= -tolerance, "penetration {depth} > tolerance {tolerance}");
+                }
+                if let Some(d) = plant.deepest_contact() {
+                    prop_assert!(d >= -tolerance, "rapier reports {d}");
+                }
+            }
+        }
+    }
+}
