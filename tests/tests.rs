@@ -28,3 +28,5 @@ mod physics;
 mod sliding_mode;
 /// Stress batches: determinism, shards and merge, failure capture.
 mod stress;
+/// Disturbances, model mismatch, the PID baseline, the sweep.
+mod robustness;

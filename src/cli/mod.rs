@@ -125,7 +125,7 @@ impl From<TrackerArg> for hybridnav::config::Tracker {
 #[derive(Args)]
 pub(crate) struct DisturbanceArgs {
     /// Gaussian wheel noise, σ as a fraction of the command.
-    #[arg(long, value_name = "SIGMA")]
+    #[arg(long, value_name = "SIGMA", allow_negative_numbers = true)]
     wheel_noise: Option<f64>,
     /// Constant right-wheel bias, as a fraction of its command.
     #[arg(long, value_name = "FRACTION", allow_negative_numbers = true)]
@@ -134,13 +134,13 @@ pub(crate) struct DisturbanceArgs {
     #[arg(long, value_name = "FRACTION", allow_negative_numbers = true)]
     wheelbase_mismatch: Option<f64>,
     /// First-order actuator lag τ [s].
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     actuator_lag: Option<f64>,
     /// Gaussian noise on the measured position, σ [m].
-    #[arg(long, value_name = "METRES")]
+    #[arg(long, value_name = "METRES", allow_negative_numbers = true)]
     pose_noise: Option<f64>,
     /// Control period [s], a multiple of the physics step.
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     control_period: Option<f64>,
     /// Path follower during avoidance.
     #[arg(long, value_enum)]
