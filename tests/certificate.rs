@@ -35,7 +35,7 @@ fn certificate_agrees_with_dense_sampling_on_every_shipped_map() {
             let name = path.display();
             assert!(certified <= brute + 1e-12, "{name} {controller:?}: certificate {certified} above sampled {brute}");
             assert!(brute - certified < 2e-5, "{name} {controller:?}: certificate {certified} vs sampled {brute}");
-            assert_eq!(brute <= 0.0 && r.verdict() != Verdict::Collision, false, "{name}: sampled contact missed");
+            assert!(brute > 0.0 || r.verdict() == Verdict::Collision, "{name}: sampled contact missed");
             if brute < 0.01 && brute > 0.0 {
                 assert_ne!(r.verdict(), Verdict::Clear, "{name}: margin missed");
             }

@@ -20,8 +20,9 @@ fn settings(config: Config, seed: u64) -> RunSettings {
 #[test]
 fn noisy_runs_are_deterministic_per_seed_and_differ_across_seeds() {
     let map = load("paper-fig15.ron");
-    let mut config = Config::default();
-    config.disturbance = DisturbanceConfig { wheel_noise: 0.2, pose_noise: 0.002, actuator_lag: 0.02, ..Default::default() };
+    let disturbance =
+        DisturbanceConfig { wheel_noise: 0.2, pose_noise: 0.002, actuator_lag: 0.02, ..Default::default() };
+    let config = Config { disturbance, ..Default::default() };
     let a = run_map(&map, &settings(config.clone(), 1), |_| {});
     let b = run_map(&map, &settings(config.clone(), 1), |_| {});
     let c = run_map(&map, &settings(config, 2), |_| {});
@@ -94,7 +95,20 @@ fn the_pid_baseline_tracks_the_limit_cycle_on_the_paper_scenes() {
 fn sweep_reports_every_level_and_tracker_and_plots() {
     let plot = std::env::temp_dir().join(format!("hybridnav-sweep-{}.svg", std::process::id()));
     let out = Command::new(env!("CARGO_BIN_EXE_hybridnav"))
-        .args(["sweep", "--param", "actuator-lag", "--levels", "0,0.4", "--maps", "12", "--seed", "3", "--json", "--plot", plot.to_str().unwrap()])
+        .args([
+            "sweep",
+            "--param",
+            "actuator-lag",
+            "--levels",
+            "0,0.4",
+            "--maps",
+            "12",
+            "--seed",
+            "3",
+            "--json",
+            "--plot",
+            plot.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));

@@ -24,9 +24,9 @@ mod limit_cycle;
 mod paper_scenes;
 /// The rapier plant: contacts stop the robot; paper scenes certified.
 mod physics;
+/// Disturbances, model mismatch, the PID baseline, the sweep.
+mod robustness;
 /// Figures 11–12 and the Lyapunov property of the sliding surface.
 mod sliding_mode;
 /// Stress batches: determinism, shards and merge, failure capture.
 mod stress;
-/// Disturbances, model mismatch, the PID baseline, the sweep.
-mod robustness;

@@ -177,17 +177,11 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
     let report = StressReport::new(batch, (shard != Shard::ALL).then_some(shard), episodes, compare_episodes, wall);
 
     if let Some(dir) = &args.failures {
-        let failing: Vec<_> = report.episodes.iter().filter(|e| e.failed()).collect();
+        // Both are in index order: the maps as generated, the episodes as sorted by the report.
+        let failing: Vec<_> = maps.iter().zip(&report.episodes).filter(|(_, e)| e.failed()).collect();
         let written: Result<Vec<_>, std::io::Error> = pool.install(|| {
             use rayon::prelude::*;
-            failing
-                .par_iter()
-                .map(|record| {
-                    let map =
-                        &maps.iter().find(|(i, _)| *i == record.index).expect("every failing map was generated").1;
-                    write_failure(dir, record, map, &spec.settings)
-                })
-                .collect()
+            failing.par_iter().map(|((_, map), record)| write_failure(dir, record, map, &spec.settings)).collect()
         });
         let written = written.with_context(|| format!("{}: cannot write a failure", dir.display()))?;
         eprintln!("wrote {} failing maps (and shrunk copies) to {}", written.len(), dir.display());

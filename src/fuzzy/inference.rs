@@ -74,15 +74,15 @@ impl SugenoInference {
     #[inline]
     fn bilinear(&self, mu_d: &[Real; DISTANCE_SETS], mu_phi: &[Real; ANGLE_SETS]) -> WheelSpeeds {
         let (mut num_r, mut num_l, mut sum_d) = (0.0, 0.0, 0.0);
-        for i in 0..DISTANCE_SETS {
+        for ((y, z), &m) in self.right.iter().zip(&self.left).zip(mu_d) {
             let (mut row_r, mut row_l) = (0.0, 0.0);
-            for j in 0..ANGLE_SETS {
-                row_r += self.right[i][j] * mu_phi[j];
-                row_l += self.left[i][j] * mu_phi[j];
+            for ((&yj, &zj), &mj) in y.iter().zip(z).zip(mu_phi) {
+                row_r += yj * mj;
+                row_l += zj * mj;
             }
-            num_r += mu_d[i] * row_r;
-            num_l += mu_d[i] * row_l;
-            sum_d += mu_d[i];
+            num_r += m * row_r;
+            num_l += m * row_l;
+            sum_d += m;
         }
         let sum_phi: Real = mu_phi.iter().sum();
         let inv = 1.0 / (sum_d * sum_phi);
@@ -91,11 +91,11 @@ impl SugenoInference {
 
     fn min_strengths(&self, mu_d: &[Real; DISTANCE_SETS], mu_phi: &[Real; ANGLE_SETS]) -> WheelSpeeds {
         let (mut num_r, mut num_l, mut den) = (0.0, 0.0, 0.0);
-        for i in 0..DISTANCE_SETS {
-            for j in 0..ANGLE_SETS {
-                let w = mu_d[i].min(mu_phi[j]);
-                num_r += w * self.right[i][j];
-                num_l += w * self.left[i][j];
+        for ((y, z), &md) in self.right.iter().zip(&self.left).zip(mu_d) {
+            for ((&yj, &zj), &mp) in y.iter().zip(z).zip(mu_phi) {
+                let w = md.min(mp);
+                num_r += w * yj;
+                num_l += w * zj;
                 den += w;
             }
         }

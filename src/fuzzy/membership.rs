@@ -27,7 +27,7 @@ pub fn even_spacing<const N: usize>(centres: &[Real; N]) -> Option<Real> {
         return None;
     }
     let h = (centres[N - 1] - centres[0]) / (N - 1) as Real;
-    if !(h > 0.0) {
+    if h.is_nan() || h <= 0.0 {
         return None;
     }
     let even = centres.windows(2).all(|w| ((w[1] - w[0]) - h).abs() <= 1e-9 * h);
