@@ -7,7 +7,7 @@ fn spec(n: usize, density: Density) -> ClutterSpec {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(crate::common::proptest_config(48))]
 
     /// `sparse`: no two convergence circles overlap; start and target lie outside all of them.
     #[test]

@@ -39,3 +39,13 @@ pub fn run(
     let result = run_map(map, &settings, |r| records.push(*r));
     (result, records)
 }
+
+/// proptest settings for this suite: `cases` cases from a fixed seed, so that CI runs the same
+/// cases every time (set `PROPTEST_RNG_SEED` to explore others).
+pub fn proptest_config(cases: u32) -> proptest::test_runner::Config {
+    let rng_seed = match std::env::var("PROPTEST_RNG_SEED").ok().and_then(|s| s.parse().ok()) {
+        Some(seed) => proptest::test_runner::RngSeed::Fixed(seed),
+        None => proptest::test_runner::RngSeed::Fixed(0x5eed_2016),
+    };
+    proptest::test_runner::Config { cases, rng_seed, ..proptest::test_runner::Config::default() }
+}

@@ -142,7 +142,7 @@ fn mutated(text: String) -> impl Strategy<Value = String> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(400))]
+    #![proptest_config(crate::common::proptest_config(400))]
 
     /// The loader never panics on a mutated map: it returns a map or an error with a place.
     #[test]

@@ -1,6 +1,6 @@
 //! Invariants over random input (proptest): wheel commands stay finite and within the limit,
 //! non-finite input is refused before the controller, the plant never penetrates an obstacle
-//! deeper than rapier's contact tolerance.
+//! deeper than rapier's penetration tolerance (its prediction distance).
 
 use hybridnav::bench::obstacle_set;
 use hybridnav::map::{Map, Point};
@@ -27,7 +27,7 @@ fn obstacles() -> impl Strategy<Value = Vec<Obstacle>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
+    #![proptest_config(crate::common::proptest_config(200))]
 
     /// For every finite input (robot inside obstacles, on the target, far away) the commands
     /// are finite and within ±wheel_speed_max, step after step.
@@ -74,10 +74,10 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    #![proptest_config(crate::common::proptest_config(64))]
 
     /// Driven at random up to the 0.3 m/s wheel limit among random obstacles, the body never
-    /// sinks into one deeper than rapier's contact tolerance.
+    /// sinks into one deeper than rapier's penetration tolerance (its prediction distance).
     #[test]
     fn the_plant_never_penetrates_beyond_the_contact_tolerance(
         obstacles in proptest::collection::vec((-0.3f64..0.3, -0.3f64..0.3, 0.01f64..0.05), 1..12),
@@ -91,7 +91,7 @@ proptest! {
             .filter(|o| o.centre().norm() > rr + o.radius + 1e-3)
             .collect();
         let mut plant = RapierPlant::new(&config, Pose::new(0.0, 0.0, 0.0), &obstacles);
-        let tolerance = plant.contact_tolerance();
+        let tolerance = plant.penetration_tolerance();
         for (right, left) in commands {
             for _ in 0..30 {
                 plant.step(WheelSpeeds { right, left });

@@ -30,7 +30,7 @@ fn robot_driven_into_an_obstacle_is_stopped_not_tunnelled() {
         assert!(touched, "no contact reported at {speed} m/s");
         // At the operating limit the body stays within rapier's contact tolerance; at the
         // hardware limit soft CCD keeps the transient sink under 0.3 mm.
-        let allowed = if speed <= config.robot.wheel_speed_max { plant.contact_tolerance() } else { 3e-4 };
+        let allowed = if speed <= config.robot.wheel_speed_max { plant.penetration_tolerance() } else { 3e-4 };
         assert!(deepest >= -allowed, "penetrated {deepest} m at {speed} m/s");
         let final_pose = plant.pose();
         assert!(final_pose.x > 0.20 - 0.02 - rr - 0.002, "stopped too early: {final_pose:?}");

@@ -57,7 +57,7 @@ fn on_surface_state() -> impl Strategy<Value = (f64, f64, f64)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(512))]
+    #![proptest_config(crate::common::proptest_config(512))]
 
     /// With xe = 0 on the sliding surface αe = −arctan(κ·vr·ye), the law gives
     /// V̇ = ye·ẏe = −vr·ye·sin(arctan(κ·vr·ye)) ≤ 0 for V = ½·ye², and keeps the state on the
