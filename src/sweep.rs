@@ -24,6 +24,16 @@ pub enum SweepParam {
 }
 
 impl SweepParam {
+    /// Every parameter.
+    pub const ALL: [SweepParam; 6] = [
+        SweepParam::WheelNoise,
+        SweepParam::WheelBias,
+        SweepParam::WheelbaseMismatch,
+        SweepParam::ActuatorLag,
+        SweepParam::PoseNoise,
+        SweepParam::ControlPeriod,
+    ];
+
     /// The option's name, e.g. `wheel-noise`.
     pub fn label(self) -> &'static str {
         match self {

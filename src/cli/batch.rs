@@ -52,11 +52,9 @@ pub(crate) struct GenArgs {
     config: ConfigArg,
 }
 
+/// The generated map set and the workers, shared by `stress` and `sweep`.
 #[derive(Args)]
-pub(crate) struct StressArgs {
-    /// Number of maps M.
-    #[arg(long, default_value_t = 1000)]
-    maps: usize,
+pub(crate) struct MapSetArgs {
     /// Base seed S (map i gets a seed mixed from S and i, printed with failures).
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -66,17 +64,37 @@ pub(crate) struct StressArgs {
     /// Obstacle spacing.
     #[arg(long, value_enum, default_value = "sparse")]
     density: DensityArg,
+    #[command(flatten)]
+    config: ConfigArg,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "J")]
+    jobs: Option<usize>,
+}
+
+impl MapSetArgs {
+    /// The worker pool of `--jobs` threads.
+    fn pool(&self) -> Result<rayon::ThreadPool> {
+        let jobs = self.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+        if jobs == 0 {
+            bail!("--jobs must be at least 1");
+        }
+        rayon::ThreadPoolBuilder::new().num_threads(jobs).build().context("cannot start the worker threads")
+    }
+}
+
+#[derive(Args)]
+pub(crate) struct StressArgs {
+    /// Number of maps M.
+    #[arg(long, default_value_t = 1000)]
+    maps: usize,
+    #[command(flatten)]
+    set: MapSetArgs,
     /// Action-selection rule (overrides the config).
     #[arg(long, value_enum)]
     selection: Option<Selection>,
     /// Which controller drives.
     #[arg(long, value_enum, default_value = "hybrid")]
     controller: Controller,
-    #[command(flatten)]
-    config: ConfigArg,
-    /// Worker threads (default: all cores).
-    #[arg(long, value_name = "J")]
-    jobs: Option<usize>,
     /// Print one JSON object (summary and episodes) on stdout.
     #[arg(long)]
     json: bool,
@@ -128,21 +146,17 @@ fn resolve_shard(args: &StressArgs) -> Result<Shard> {
 }
 
 pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
-    let config = args.disturbance.apply(args.config.load()?)?;
+    let config = args.disturbance.apply(args.set.config.load()?)?;
     if args.maps == 0 {
         bail!("--maps must be at least 1");
     }
     let shard = resolve_shard(&args)?;
-    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if jobs == 0 {
-        bail!("--jobs must be at least 1");
-    }
-    let clutter = ClutterSpec::new(args.obstacles, args.density.into(), &config);
+    let pool = args.set.pool()?;
+    let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
     let rule =
         if args.compare { SelectionRule::Proposed } else { args.selection.map_or(config.selection.rule, Into::into) };
     let settings = RunSettings::new(config, Some(rule), args.controller.into());
-    let spec = StressSpec { maps: args.maps, seed: args.seed, clutter, settings, shard };
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build().context("cannot start the worker threads")?;
+    let spec = StressSpec { maps: args.maps, seed: args.set.seed, clutter, settings, shard };
     let maps = pool.install(|| spec.generate_all())?;
     if let Some(dir) = &args.failures {
         std::fs::create_dir_all(dir)
@@ -212,41 +226,19 @@ pub(crate) fn merge_command(args: MergeArgs) -> Result<ExitCode> {
     Ok(if merged.summary.collisions > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
 }
 
-/// The swept parameter on the command line.
-#[derive(Clone, Copy, ValueEnum)]
-pub(crate) enum SweepParamArg {
-    /// σ of the wheel noise (fraction).
-    WheelNoise,
-    /// Right-wheel bias (fraction).
-    WheelBias,
-    /// Wheel-base mismatch (fraction).
-    WheelbaseMismatch,
-    /// Actuator lag [s].
-    ActuatorLag,
-    /// Pose noise [m].
-    PoseNoise,
-    /// Control period [s] (0 = every physics step).
-    ControlPeriod,
-}
-
-impl From<SweepParamArg> for SweepParam {
-    fn from(p: SweepParamArg) -> Self {
-        match p {
-            SweepParamArg::WheelNoise => SweepParam::WheelNoise,
-            SweepParamArg::WheelBias => SweepParam::WheelBias,
-            SweepParamArg::WheelbaseMismatch => SweepParam::WheelbaseMismatch,
-            SweepParamArg::ActuatorLag => SweepParam::ActuatorLag,
-            SweepParamArg::PoseNoise => SweepParam::PoseNoise,
-            SweepParamArg::ControlPeriod => SweepParam::ControlPeriod,
-        }
-    }
+fn sweep_param(text: &str) -> Result<SweepParam, String> {
+    SweepParam::ALL.into_iter().find(|p| p.label() == text).ok_or_else(|| {
+        let names: Vec<&str> = SweepParam::ALL.iter().map(|p| p.label()).collect();
+        format!("expected one of {}", names.join(", "))
+    })
 }
 
 #[derive(Args)]
 pub(crate) struct SweepArgs {
-    /// The disturbance parameter to sweep.
-    #[arg(long, value_enum)]
-    param: SweepParamArg,
+    /// The disturbance parameter to sweep: wheel-noise, wheel-bias, wheelbase-mismatch,
+    /// actuator-lag, pose-noise or control-period (0 = every physics step).
+    #[arg(long, value_parser = sweep_param)]
+    param: SweepParam,
     /// Comma-separated levels, e.g. 0,0.05,0.1,0.2,0.4.
     #[arg(long, value_delimiter = ',', required = true, allow_negative_numbers = true)]
     levels: Vec<f64>,
@@ -256,20 +248,8 @@ pub(crate) struct SweepArgs {
     /// Maps per level and tracker.
     #[arg(long, default_value_t = 200)]
     maps: usize,
-    /// Base seed.
-    #[arg(long, default_value_t = 0)]
-    seed: u64,
-    /// Obstacles per map.
-    #[arg(long, default_value_t = 20)]
-    obstacles: usize,
-    /// Obstacle spacing.
-    #[arg(long, value_enum, default_value = "sparse")]
-    density: DensityArg,
     #[command(flatten)]
-    config: ConfigArg,
-    /// Worker threads (default: all cores).
-    #[arg(long, value_name = "J")]
-    jobs: Option<usize>,
+    set: MapSetArgs,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
@@ -279,11 +259,11 @@ pub(crate) struct SweepArgs {
 }
 
 pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
-    let config = args.config.load()?;
+    let config = args.set.config.load()?;
     if args.maps == 0 {
         bail!("--maps must be at least 1");
     }
-    let param: SweepParam = args.param.into();
+    let param = args.param;
     for &level in &args.levels {
         param
             .apply(config.clone(), level)
@@ -291,11 +271,10 @@ pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
             .with_context(|| format!("--levels: {level} is not a valid {}", param.label()))?;
     }
     let trackers: Vec<Tracker> = args.trackers.iter().map(|&t| t.into()).collect();
-    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).max(1);
-    let clutter = ClutterSpec::new(args.obstacles, args.density.into(), &config);
+    let pool = args.set.pool()?;
+    let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
     let settings = RunSettings::new(config, None, hybridnav::ControllerKind::Hybrid);
-    let spec = StressSpec { maps: args.maps, seed: args.seed, clutter, settings, shard: Shard::ALL };
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build().context("cannot start the worker threads")?;
+    let spec = StressSpec { maps: args.maps, seed: args.set.seed, clutter, settings, shard: Shard::ALL };
     let bar = ProgressBar::new((args.maps * args.levels.len() * trackers.len()) as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} episodes, eta {eta}")
