@@ -35,7 +35,7 @@ pub struct Annoyance {
     pub index: usize,
     /// Projection parameter t* of Cᵢ on (l): 0 at the robot, 1 at the target.
     pub along: Real,
-    /// D (proposed) or Dro (standard) [m].
+    /// D (proposed) or Dro (standard) \[m\].
     pub distance: Real,
 }
 

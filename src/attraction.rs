@@ -8,9 +8,9 @@ use crate::robot::WheelSpeeds;
 /// Inputs of the fuzzy controller, eq. (2)–(4).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TargetInputs {
-    /// d = ‖(xt − x, yt − y)‖, eq. (2) [m].
+    /// d = ‖(xt − x, yt − y)‖, eq. (2) \[m\].
     pub distance: Real,
-    /// φ = wrap(θt − α), eq. (3), θt = atan2(yt − y, xt − x), eq. (4) [rad].
+    /// φ = wrap(θt − α), eq. (3), θt = atan2(yt − y, xt − x), eq. (4) \[rad\].
     pub bearing: Real,
 }
 

@@ -91,7 +91,7 @@ pub fn recorded_poses(map: &Map, config: &Config) -> Vec<Pose> {
     poses
 }
 
-/// Median over `batches` of the mean time of one call of `f` [ns], `iters` calls a batch.
+/// Median over `batches` of the mean time of one call of `f` \[ns\], `iters` calls a batch.
 pub fn time_ns(batches: usize, iters: usize, mut f: impl FnMut(usize)) -> Real {
     let mut samples: Vec<Real> = (0..batches.max(1))
         .map(|_| {
@@ -189,23 +189,23 @@ impl BareWorld {
 /// What `hybridnav bench --json` prints: medians on this machine.
 #[derive(Debug, Clone, Serialize)]
 pub struct QuickBench {
-    /// Fuzzy inference, eq. (5)–(6), 35 rules [ns].
+    /// Fuzzy inference, eq. (5)–(6), 35 rules \[ns\].
     pub fuzzy_step_ns: Real,
-    /// Whole attraction step: eq. (2)–(4), inference, saturation [ns].
+    /// Whole attraction step: eq. (2)–(4), inference, saturation \[ns\].
     pub attraction_step_ns: Real,
-    /// Avoidance step: limit cycle + sliding mode [ns].
+    /// Avoidance step: limit cycle + sliding mode \[ns\].
     pub avoidance_step_ns: Real,
-    /// Full hybrid step with 30 obstacles, replaying a real run [ns].
+    /// Full hybrid step with 30 obstacles, replaying a real run \[ns\].
     pub hybrid_step_ns: Real,
-    /// Action selection among 100 obstacles [ns].
+    /// Action selection among 100 obstacles \[ns\].
     pub selection_ns_100: Real,
-    /// Action selection among 100 000 obstacles [ns].
+    /// Action selection among 100 000 obstacles \[ns\].
     pub selection_ns_100000: Real,
-    /// Our plant step (wheel model + rapier) with 30 obstacles [µs].
+    /// Our plant step (wheel model + rapier) with 30 obstacles \[µs\].
     pub physics_step_us: Real,
-    /// Bare rapier step of the same scene [µs].
+    /// Bare rapier step of the same scene \[µs\].
     pub bare_physics_step_us: Real,
-    /// Certificate step with 30 obstacles [ns].
+    /// Certificate step with 30 obstacles \[ns\].
     pub certificate_step_ns: Real,
     /// Closed-loop steps per second of a whole episode on one core (paper-fig15-like scene).
     pub episode_steps_per_s: Real,

@@ -37,13 +37,13 @@ impl Verdict {
 /// The first contact of a run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Contact {
-    /// Time of first contact [s] (parry's time of impact within the step).
+    /// Time of first contact \[s\] (parry's time of impact within the step).
     pub time: Real,
     /// The obstacle touched.
     pub obstacle: usize,
-    /// Robot centre at the contact [m].
+    /// Robot centre at the contact \[m\].
     pub x: Real,
-    /// Robot centre at the contact [m].
+    /// Robot centre at the contact \[m\].
     pub y: Real,
 }
 
@@ -52,9 +52,9 @@ pub struct Contact {
 pub struct CertificateReport {
     /// The verdict.
     pub verdict: Verdict,
-    /// Minimum clearance over all obstacles and continuous time [m] (negative = overlap).
+    /// Minimum clearance over all obstacles and continuous time \[m\] (negative = overlap).
     pub min_clearance: Real,
-    /// When it occurred [s].
+    /// When it occurred \[s\].
     pub min_clearance_time: Real,
     /// Which obstacle (`None` for a map without obstacles).
     pub min_clearance_obstacle: Option<usize>,
@@ -253,7 +253,7 @@ impl Certificate {
         &self.report
     }
 
-    /// The safety margin δ [m].
+    /// The safety margin δ \[m\].
     pub fn safety_margin(&self) -> Real {
         self.safety_margin
     }

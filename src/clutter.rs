@@ -38,15 +38,15 @@ pub struct ClutterSpec {
     pub obstacles: usize,
     /// Sparse or dense.
     pub density: Density,
-    /// Side of the square area [m].
+    /// Side of the square area \[m\].
     pub side: Real,
-    /// Smallest obstacle radius [m].
+    /// Smallest obstacle radius \[m\].
     pub min_radius: Real,
-    /// Largest obstacle radius [m].
+    /// Largest obstacle radius \[m\].
     pub max_radius: Real,
-    /// Robot body radius Rr [m].
+    /// Robot body radius Rr \[m\].
     pub body_radius: Real,
-    /// Safety margin δ [m] (Rc = Rr + Ro + δ).
+    /// Safety margin δ \[m\] (Rc = Rr + Ro + δ).
     pub safety_margin: Real,
 }
 

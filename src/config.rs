@@ -70,19 +70,19 @@ pub struct TrackingConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PidConfig {
-    /// Proportional gain on xe [1/s].
+    /// Proportional gain on xe \[1/s\].
     pub kp_x: Real,
-    /// Integral gain on xe [1/s²].
+    /// Integral gain on xe \[1/s²\].
     pub ki_x: Real,
-    /// Derivative gain on xe [–].
+    /// Derivative gain on xe \[–\].
     pub kd_x: Real,
-    /// Gain on vr·ye [rad/m²].
+    /// Gain on vr·ye \[rad/m²\].
     pub kp_y: Real,
-    /// Proportional gain on αe [1/s].
+    /// Proportional gain on αe \[1/s\].
     pub kp_alpha: Real,
-    /// Integral gain on αe [1/s²].
+    /// Integral gain on αe \[1/s²\].
     pub ki_alpha: Real,
-    /// Derivative gain on αe [–].
+    /// Derivative gain on αe \[–\].
     pub kd_alpha: Real,
     /// Anti-windup bound on both integrals.
     pub integral_limit: Real,
@@ -115,11 +115,11 @@ pub struct DisturbanceConfig {
     pub wheel_bias: Real,
     /// The plant's wheel base is (1 + this) × the controller's.
     pub wheelbase_mismatch: Real,
-    /// First-order actuator lag τ [s].
+    /// First-order actuator lag τ \[s\].
     pub actuator_lag: Real,
-    /// Gaussian noise on the measured position, σ [m].
+    /// Gaussian noise on the measured position, σ \[m\].
     pub pose_noise: Real,
-    /// Control period [s] (a multiple of the physics step; `None` = every step).
+    /// Control period \[s\] (a multiple of the physics step; `None` = every step).
     pub control_period: Option<Real>,
 }
 
@@ -127,15 +127,15 @@ pub struct DisturbanceConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RobotConfig {
-    /// Body radius Rr [m].
+    /// Body radius Rr \[m\].
     pub body_radius: Real,
-    /// Wheel base L of eq. (1) [m].
+    /// Wheel base L of eq. (1) \[m\].
     pub wheel_base: Real,
-    /// Wheel radius [m] (informative; wheel speeds are ground speeds).
+    /// Wheel radius \[m\] (informative; wheel speeds are ground speeds).
     pub wheel_radius: Real,
-    /// Operating wheel speed limit [m/s]; both wheels scale together when one exceeds it.
+    /// Operating wheel speed limit \[m/s\]; both wheels scale together when one exceeds it.
     pub wheel_speed_max: Real,
-    /// Navigation speed scale v_nav [m/s]: the value of the consequent VL.
+    /// Navigation speed scale v_nav \[m/s\]: the value of the consequent VL.
     pub nav_speed: Real,
 }
 
@@ -160,13 +160,13 @@ pub enum TNorm {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct FuzzyConfig {
-    /// Centres of VS, S, M, L, VL for d [m]; d is clamped to [first, last].
+    /// Centres of VS, S, M, L, VL for d \[m\]; d is clamped to [first, last].
     pub distance_centres: [Real; 5],
-    /// Common σ of the distance sets [m].
+    /// Common σ of the distance sets \[m\].
     pub distance_sigma: Real,
-    /// Centres of NL … PL for φ [rad]; φ is clamped to [first, last].
+    /// Centres of NL … PL for φ \[rad\]; φ is clamped to [first, last].
     pub angle_centres: [Real; 7],
-    /// Common σ of the angle sets [rad].
+    /// Common σ of the angle sets \[rad\].
     pub angle_sigma: Real,
     /// Values of Z, S, M, L, VL as fractions of `robot.nav_speed` (Figure 7).
     pub levels: [Real; 5],
@@ -205,20 +205,20 @@ impl Default for FuzzyConfig {
 pub struct SelectionConfig {
     /// Which obstacles are annoying: `Proposed` (D ≤ Rc) or `Standard` (Dro ≤ Rc).
     pub rule: SelectionRule,
-    /// Safety margin δ of Rc = Rr + Ro + δ [m].
+    /// Safety margin δ of Rc = Rr + Ro + δ \[m\].
     pub safety_margin: Real,
-    /// Detection margin ξ of the `standard` rule: annoying when Dro ≤ Rc + ξ [m]. 0 is the
+    /// Detection margin ξ of the `standard` rule: annoying when Dro ≤ Rc + ξ \[m\]. 0 is the
     /// paper's literal rule.
     pub detection_margin: Real,
     /// A new avoidance around the cluster of the last one keeps its direction (SPEC §3's
     /// ping-pong remedy) instead of applying eq. (9) afresh.
     pub inherit_direction: bool,
     /// Reverse the avoidance direction after this long without 1 cm of progress towards the
-    /// target [s] (SPEC §3's endless orbiting); `None` never reverses.
+    /// target \[s\] (SPEC §3's endless orbiting); `None` never reverses.
     pub reverse_after: Option<Real>,
-    /// Clearance floor ε of the CBF speed limit [m]; `None` disables the filter.
+    /// Clearance floor ε of the CBF speed limit \[m\]; `None` disables the filter.
     pub safety_floor: Option<Real>,
-    /// Rate α of the CBF speed limit [1/s]: clearance may shrink at most at α·(c − ε).
+    /// Rate α of the CBF speed limit \[1/s\]: clearance may shrink at most at α·(c − ε).
     pub safety_rate: Real,
 }
 
@@ -243,9 +243,9 @@ impl Default for SelectionConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LimitCycleConfig {
-    /// Cruise speed v_ref on the circle, and the cap on the reference speed [m/s].
+    /// Cruise speed v_ref on the circle, and the cap on the reference speed \[m/s\].
     pub cruise_speed: Real,
-    /// Angular rate ω0 [rad/s]; `None` means ω0 = v_ref / Rc for each obstacle.
+    /// Angular rate ω0 \[rad/s\]; `None` means ω0 = v_ref / Rc for each obstacle.
     pub omega0: Option<Real>,
 }
 
@@ -259,13 +259,13 @@ impl Default for LimitCycleConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SlidingModeConfig {
-    /// Reaching gain k1 of s1 = xe [m/s].
+    /// Reaching gain k1 of s1 = xe \[m/s\].
     pub k1: Real,
-    /// Reaching gain k2 of s2 = αe + γ [rad/s].
+    /// Reaching gain k2 of s2 = αe + γ \[rad/s\].
     pub k2: Real,
-    /// Boundary-layer width Φ1 of eq. (19) [m].
+    /// Boundary-layer width Φ1 of eq. (19) \[m\].
     pub phi1: Real,
-    /// Boundary-layer width Φ2 of eq. (19) [rad].
+    /// Boundary-layer width Φ2 of eq. (19) \[rad\].
     pub phi2: Real,
     /// Solve eq. (20) exactly for w (divide by 1 + xe·∂γ/∂ye) instead of the paper's eq. (21).
     pub exact_angular_law: bool,
@@ -297,28 +297,28 @@ impl Default for SlidingModeConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PlantConfig {
-    /// Physics time step [s]; the controller runs every step.
+    /// Physics time step \[s\]; the controller runs every step.
     pub time_step: Real,
-    /// Robot mass [kg] (Khepera II: about 80 g).
+    /// Robot mass \[kg\] (Khepera II: about 80 g).
     pub mass: Real,
-    /// Motor limit on forward acceleration [m/s²].
+    /// Motor limit on forward acceleration \[m/s²\].
     pub max_linear_accel: Real,
-    /// Motor limit on angular acceleration [rad/s²].
+    /// Motor limit on angular acceleration \[rad/s²\].
     pub max_angular_accel: Real,
-    /// Tyre grip: bound on the lateral acceleration that cancels slip [m/s²].
+    /// Tyre grip: bound on the lateral acceleration that cancels slip \[m/s²\].
     pub max_lateral_accel: Real,
-    /// rapier's length unit [m]: its contact tolerances (allowed linear error 0.005 and
+    /// rapier's length unit \[m\]: its contact tolerances (allowed linear error 0.005 and
     /// prediction distance 0.02 length units) scale with it.
     pub length_unit: Real,
     /// rapier's continuous collision detection for the robot. Off by default: at the 0.3 m/s
     /// wheel limit a step moves 3 mm against bodies ≥ 9 cm across, and rapier's speculative
     /// contacts already stop it (tested at the 1 m/s hardware limit); CCD costs ~0.6 µs a step.
     pub ccd: bool,
-    /// rapier's soft-CCD prediction distance for the robot [m]: contacts are predicted this
+    /// rapier's soft-CCD prediction distance for the robot \[m\]: contacts are predicted this
     /// far ahead, so that a step at the 1 m/s hardware limit (1 cm) cannot sink into an
     /// obstacle before the solver sees it.
     pub soft_ccd_distance: Real,
-    /// Motor command resolution [m/s]: wheel-speed corrections smaller than this are not
+    /// Motor command resolution \[m/s\]: wheel-speed corrections smaller than this are not
     /// applied (Khepera II's own speed unit is 8 mm/s).
     pub velocity_resolution: Real,
 }
@@ -347,14 +347,14 @@ impl Default for PlantConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct EpisodeConfig {
-    /// The target is reached when d ≤ this [m].
+    /// The target is reached when d ≤ this \[m\].
     pub goal_tolerance: Real,
-    /// Simulated time limit [s].
+    /// Simulated time limit \[s\].
     pub time_limit: Real,
     /// The run is stuck when the best distance improved by less than `stuck_progress` over
-    /// this window [s].
+    /// this window \[s\].
     pub stuck_window: Real,
-    /// Progress required over `stuck_window` [m].
+    /// Progress required over `stuck_window` \[m\].
     pub stuck_progress: Real,
     /// End the run at the first collision (otherwise carry on to see what the contact does).
     pub stop_on_collision: bool,

@@ -41,13 +41,13 @@ impl Outcome {
 /// One step of a run, as handed to an observer (e.g. a trace writer).
 #[derive(Debug, Clone, Copy)]
 pub struct StepRecord {
-    /// Time at the start of the step [s].
+    /// Time at the start of the step \[s\].
     pub time: Real,
     /// Pose the controller saw.
     pub pose: Pose,
     /// What the controller did.
     pub control: ControlOutput,
-    /// Minimum clearance over the step's motion (exact where it could matter) [m].
+    /// Minimum clearance over the step's motion (exact where it could matter) \[m\].
     pub clearance: Real,
 }
 
@@ -56,13 +56,13 @@ pub struct StepRecord {
 pub struct EpisodeResult {
     /// How it ended.
     pub outcome: Outcome,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub sim_time_s: Real,
     /// Control steps.
     pub steps: usize,
-    /// Path length of the robot centre [m].
+    /// Path length of the robot centre \[m\].
     pub path_length_m: Real,
-    /// Final distance to the target [m].
+    /// Final distance to the target \[m\].
     pub final_distance_m: Real,
     /// Final pose.
     pub final_pose: Pose,
@@ -70,13 +70,13 @@ pub struct EpisodeResult {
     pub avoidance_activations: usize,
     /// Changes of mode.
     pub mode_switches: usize,
-    /// Largest |wheel acceleration| of the commands [m/s²].
+    /// Largest |wheel acceleration| of the commands \[m/s²\].
     pub max_wheel_accel: Real,
-    /// Largest tracking error ‖(xe, ye)‖ during avoidance [m].
+    /// Largest tracking error ‖(xe, ye)‖ during avoidance \[m\].
     pub max_tracking_error_m: Real,
-    /// Mean tracking error ‖(xe, ye)‖ over the avoidance steps [m] (0 without avoidance).
+    /// Mean tracking error ‖(xe, ye)‖ over the avoidance steps \[m\] (0 without avoidance).
     pub mean_tracking_error_m: Real,
-    /// Mean wall-clock time of one controller step [ns] (not deterministic).
+    /// Mean wall-clock time of one controller step \[ns\] (not deterministic).
     pub controller_step_ns: Real,
     /// The clearance certificate.
     pub certificate: CertificateReport,

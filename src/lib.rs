@@ -14,7 +14,12 @@
 //! | [`limit_cycle`] | limit cycle and direction, eq. (7)–(9) |
 //! | [`sliding_mode`] | path following, eq. (10)–(21) |
 //! | [`controller`] | the hybrid controller, Figure 2 |
+//! | [`obstacle_set`], [`clusters`], [`spatial_grid`] | per-map index for selection, SPEC §3's open cases |
+//! | [`safety_filter`] | CBF speed limit (ours) |
 //! | [`plant`], [`certificate`], [`episode`] | rapier2d plant, parry2d clearance certificate, closed loop |
+//! | [`clutter`], [`stress`], [`sweep`] | random maps, parallel batches, disturbance sweeps |
+//! | [`disturbance`], [`pid_tracker`] | noise, bias, lag, mismatch; the PID baseline |
+//! | [`bench`](mod@bench), [`plot`], [`report`], [`trace`], [`surface`] | timing, SVG, JSON, CSV, control surface |
 //!
 //! Equation numbers are the paper's; `../shared/SPEC.md` fixes what the paper leaves open.
 //! Departures from the paper are marked `NOTE:` in the source.

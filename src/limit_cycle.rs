@@ -67,15 +67,15 @@ pub fn choose_direction(robot: Vec2, centre: Vec2, target: Vec2) -> Direction {
 /// The reference the field gives at one point: eq. (10)–(12) plus v̇r.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Reference {
-    /// Reference velocity (ẋr, ẏr) [m/s], capped in magnitude at the cruise speed.
+    /// Reference velocity (ẋr, ẏr) \[m/s\], capped in magnitude at the cruise speed.
     pub velocity: Vec2,
-    /// vr = ‖(ẋr, ẏr)‖, eq. (10) [m/s].
+    /// vr = ‖(ẋr, ẏr)‖, eq. (10) \[m/s\].
     pub speed: Real,
-    /// αr = atan2(ẏr, ẋr), eq. (12) [rad].
+    /// αr = atan2(ẏr, ẋr), eq. (12) \[rad\].
     pub heading: Real,
-    /// wr = α̇r along the motion, eq. (11) [rad/s].
+    /// wr = α̇r along the motion, eq. (11) \[rad/s\].
     pub turn_rate: Real,
-    /// v̇r along the motion [m/s²].
+    /// v̇r along the motion \[m/s²\].
     pub accel: Real,
 }
 
@@ -98,13 +98,13 @@ impl Reference {
 pub struct LimitCycle {
     /// Obstacle centre Cᵢ.
     pub centre: Vec2,
-    /// Convergence radius Rc [m].
+    /// Convergence radius Rc \[m\].
     pub radius: Real,
     /// Direction of travel.
     pub direction: Direction,
-    /// ω0 [rad/s].
+    /// ω0 \[rad/s\].
     pub omega0: Real,
-    /// Cap on the reference speed v_ref [m/s].
+    /// Cap on the reference speed v_ref \[m/s\].
     pub speed_cap: Real,
 }
 
@@ -153,7 +153,7 @@ impl LimitCycle {
         Reference { velocity, speed, heading: f.y.atan2(f.x), turn_rate, accel }
     }
 
-    /// κ = 1/(ω0·Rc²) [s/m²]: the scale that makes the sliding surface γ = arctan(κ·vr·ye)
+    /// κ = 1/(ω0·Rc²) \[s/m²\]: the scale that makes the sliding surface γ = arctan(κ·vr·ye)
     /// dimensionless, as the field is (see [`crate::sliding_mode::sliding_mode_law`]).
     #[inline]
     pub fn surface_scale(&self) -> Real {

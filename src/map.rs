@@ -19,18 +19,18 @@ use std::path::Path;
 /// The most obstacles a map may hold.
 pub const MAX_OBSTACLES: usize = 1_000_000;
 
-/// The largest |coordinate| and radius a map may use [m]: far beyond any robot arena, and
+/// The largest |coordinate| and radius a map may use \[m\]: far beyond any robot arena, and
 /// small enough that distances stay exact in f64.
 pub const MAX_EXTENT: Real = 1e6;
 
-/// A target point [m].
+/// A target point \[m\].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Point {
-    /// x [m].
+    /// x \[m\].
     #[serde(deserialize_with = "finite")]
     pub x: Real,
-    /// y [m].
+    /// y \[m\].
     #[serde(deserialize_with = "finite")]
     pub y: Real,
 }

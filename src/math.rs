@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 /// The scalar type of the whole crate (rapier2d-f64 and parry2d-f64 use the same).
 pub type Real = f64;
 
-/// A 2-D vector or point in the world frame [m].
+/// A 2-D vector or point in the world frame \[m\].
 pub type Vec2 = nalgebra::Vector2<Real>;
 
 /// Wraps an angle to (−π, π] (SPEC: all angles are wrapped to this interval).
@@ -28,17 +28,17 @@ pub fn wrap_angle(angle: Real) -> Real {
     if wrapped <= -PI { wrapped + TAU } else { wrapped }
 }
 
-/// Robot pose p = (x, y, α) of eq. (1): position [m] and heading α [rad].
+/// Robot pose p = (x, y, α) of eq. (1): position \[m\] and heading α \[rad\].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Pose {
-    /// x [m].
+    /// x \[m\].
     #[serde(deserialize_with = "crate::map::finite")]
     pub x: Real,
-    /// y [m].
+    /// y \[m\].
     #[serde(deserialize_with = "crate::map::finite")]
     pub y: Real,
-    /// Heading α [rad], counter-clockwise from the world X axis.
+    /// Heading α \[rad\], counter-clockwise from the world X axis.
     #[serde(deserialize_with = "crate::map::finite")]
     pub heading: Real,
 }

@@ -3,17 +3,17 @@
 use crate::math::{Real, Vec2};
 use serde::{Deserialize, Serialize};
 
-/// A circular obstacle: centre Cᵢ and radius Roᵢ [m].
+/// A circular obstacle: centre Cᵢ and radius Roᵢ \[m\].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Obstacle {
-    /// Centre x [m].
+    /// Centre x \[m\].
     #[serde(deserialize_with = "crate::map::finite")]
     pub x: Real,
-    /// Centre y [m].
+    /// Centre y \[m\].
     #[serde(deserialize_with = "crate::map::finite")]
     pub y: Real,
-    /// Radius Ro [m], > 0.
+    /// Radius Ro \[m\], > 0.
     #[serde(deserialize_with = "crate::map::positive")]
     pub radius: Real,
 }

@@ -9,7 +9,7 @@ use crate::obstacle::Obstacle;
 use crate::safety_filter::SafetyFilter;
 use crate::spatial_grid::SpatialGrid;
 
-/// How much deeper another urgent obstacle must be before the active one is dropped [m].
+/// How much deeper another urgent obstacle must be before the active one is dropped \[m\].
 const URGENT_HYSTERESIS: Real = 0.002;
 
 /// See the module doc. Queries allocate nothing and cost what the robot's neighbourhood

@@ -16,17 +16,17 @@ pub struct RunReport<'a> {
     pub selection: &'static str,
     /// `hybrid|fuzzy`.
     pub controller: &'static str,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub sim_time_s: f64,
     /// Control steps.
     pub steps: usize,
-    /// Path length [m].
+    /// Path length \[m\].
     pub path_length_m: f64,
-    /// Final distance to the target [m].
+    /// Final distance to the target \[m\].
     pub final_distance_m: f64,
-    /// Minimum clearance over continuous time [m].
+    /// Minimum clearance over continuous time \[m\].
     pub min_clearance_m: f64,
-    /// When [s].
+    /// When \[s\].
     pub min_clearance_time_s: f64,
     /// Steps whose motion came closer than δ.
     pub margin_violation_steps: usize,
@@ -34,11 +34,11 @@ pub struct RunReport<'a> {
     pub avoidance_activations: usize,
     /// Mode switches.
     pub mode_switches: usize,
-    /// Largest wheel acceleration [m/s²].
+    /// Largest wheel acceleration \[m/s²\].
     pub max_wheel_accel: f64,
-    /// Largest tracking error during avoidance [m].
+    /// Largest tracking error during avoidance \[m\].
     pub max_tracking_error_m: f64,
-    /// Mean controller step [ns] (wall clock).
+    /// Mean controller step \[ns\] (wall clock).
     pub controller_step_ns: f64,
     /// First contact, if any.
     pub contact: Option<crate::certificate::Contact>,

@@ -2,12 +2,12 @@
 
 use crate::math::{Pose, Real, wrap_angle};
 
-/// Right and left wheel ground speeds (VR, VL) [m/s].
+/// Right and left wheel ground speeds (VR, VL) \[m/s\].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WheelSpeeds {
-    /// Right wheel speed VR [m/s].
+    /// Right wheel speed VR \[m/s\].
     pub right: Real,
-    /// Left wheel speed VL [m/s].
+    /// Left wheel speed VL \[m/s\].
     pub left: Real,
 }
 

@@ -24,7 +24,7 @@ pub struct SafetyFilter {
 }
 
 impl SafetyFilter {
-    /// A filter over `bodies` keeping the clearance above `floor` ε [m] with rate α [1/s];
+    /// A filter over `bodies` keeping the clearance above `floor` ε \[m\] with rate α \[1/s\];
     /// `top_speed` bounds how far ahead it must look.
     pub fn new(
         bodies: &[Obstacle],

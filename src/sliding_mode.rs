@@ -7,11 +7,11 @@ use crate::math::{Pose, Real, Vec2, wrap_angle};
 /// Tracking error pe = (xe, ye, αe) in the robot frame, eq. (13).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TrackingError {
-    /// Along-track error xe [m].
+    /// Along-track error xe \[m\].
     pub x_e: Real,
-    /// Cross-track error ye [m].
+    /// Cross-track error ye \[m\].
     pub y_e: Real,
-    /// Heading error αe = wrap(αr − α) [rad].
+    /// Heading error αe = wrap(αr − α) \[rad\].
     pub alpha_e: Real,
 }
 
@@ -25,7 +25,7 @@ impl TrackingError {
         Self { x_e: c * dx + s * dy, y_e: -s * dx + c * dy, alpha_e: wrap_angle(reference_heading - pose.heading) }
     }
 
-    /// Position error ‖(xe, ye)‖ [m].
+    /// Position error ‖(xe, ye)‖ \[m\].
     pub fn distance(&self) -> Real {
         self.x_e.hypot(self.y_e)
     }
@@ -40,7 +40,7 @@ pub fn sat(s: Real, phi: Real) -> Real {
 /// The sliding-mode law, eq. (18)–(21): unicycle speeds (v, w) that drive the error `e`
 /// towards the surfaces s1 = xe, s2 = αe + γ, γ = arctan(κ·vr·ye), with ṡᵢ = −kᵢ·sat(sᵢ).
 ///
-/// κ = `surface_scale` [s/m²]; the paper's surface is κ = 1.
+/// κ = `surface_scale` \[s/m²\]; the paper's surface is κ = 1.
 // NOTE: arctan(vr·ye) is not scale-free: in metres, with vr = 0.1 m/s and ye ~ 1 cm, γ is
 // 0.001 rad and the cross-track error decays with a time constant of 100 s. The controller
 // passes κ = 1/(ω0·Rc²), i.e. ye in units of Rc and vr in units of ω0·Rc, the dimensionless

@@ -58,7 +58,7 @@ impl SpatialGrid {
         grid
     }
 
-    /// The cell side [m].
+    /// The cell side \[m\].
     pub fn cell(&self) -> Real {
         self.cell
     }

@@ -6,13 +6,13 @@ use crate::math::Real;
 /// One grid point of the surface.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SurfacePoint {
-    /// Distance d [m].
+    /// Distance d \[m\].
     pub d: Real,
-    /// Bearing φ [rad].
+    /// Bearing φ \[rad\].
     pub phi: Real,
-    /// Right wheel VR [m/s].
+    /// Right wheel VR \[m/s\].
     pub vr: Real,
-    /// Left wheel VL [m/s].
+    /// Left wheel VL \[m/s\].
     pub vl: Real,
 }
 

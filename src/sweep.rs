@@ -15,11 +15,11 @@ pub enum SweepParam {
     WheelBias,
     /// Wheel-base mismatch (fraction).
     WheelbaseMismatch,
-    /// Actuator lag [s].
+    /// Actuator lag \[s\].
     ActuatorLag,
-    /// Pose noise [m].
+    /// Pose noise \[m\].
     PoseNoise,
-    /// Control period [s].
+    /// Control period \[s\].
     ControlPeriod,
 }
 
@@ -74,9 +74,9 @@ pub struct SweepRow {
     pub success_rate: f64,
     /// Runs with a collision.
     pub collisions: usize,
-    /// Median over runs of the mean tracking error during avoidance [m].
+    /// Median over runs of the mean tracking error during avoidance \[m\].
     pub median_tracking_error_m: f64,
-    /// Median path length of the successful runs [m].
+    /// Median path length of the successful runs \[m\].
     pub median_path_length_m: f64,
 }
 

@@ -133,13 +133,13 @@ pub(crate) struct DisturbanceArgs {
     /// Plant wheel base = (1 + FRACTION) × the controller's.
     #[arg(long, value_name = "FRACTION", allow_negative_numbers = true)]
     wheelbase_mismatch: Option<f64>,
-    /// First-order actuator lag τ [s].
+    /// First-order actuator lag τ \[s\].
     #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     actuator_lag: Option<f64>,
-    /// Gaussian noise on the measured position, σ [m].
+    /// Gaussian noise on the measured position, σ \[m\].
     #[arg(long, value_name = "METRES", allow_negative_numbers = true)]
     pose_noise: Option<f64>,
-    /// Control period [s], a multiple of the physics step.
+    /// Control period \[s\], a multiple of the physics step.
     #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     control_period: Option<f64>,
     /// Path follower during avoidance.

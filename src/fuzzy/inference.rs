@@ -26,7 +26,7 @@ fn table_values(table: &RuleTable, levels: &[Real; 5], scale: Real) -> [[Real; A
 }
 
 impl SugenoInference {
-    /// Builds the inference from the configuration; `nav_speed` scales the consequents [m/s].
+    /// Builds the inference from the configuration; `nav_speed` scales the consequents \[m/s\].
     pub fn new(config: &FuzzyConfig, nav_speed: Real) -> Self {
         Self {
             d_centres: config.distance_centres,
@@ -52,7 +52,7 @@ impl SugenoInference {
         self.even.is_some()
     }
 
-    /// (VR, VL) for inputs `d` [m] and `phi` [rad], each clamped to its sets' domain.
+    /// (VR, VL) for inputs `d` \[m\] and `phi` \[rad\], each clamped to its sets' domain.
     ///
     /// eq. (5)–(6): VR = Σ wᵢⱼ yᵢⱼ / Σ wᵢⱼ, VL = Σ wᵢⱼ zᵢⱼ / Σ wᵢⱼ. With the product t-norm
     /// wᵢⱼ = μAᵢ(d)·μBⱼ(φ) is an outer product, so each sum is the bilinear form μd·Y·μφ.

@@ -15,7 +15,7 @@ pub trait Plant {
     fn pose(&self) -> Pose;
     /// Advances one step of [`Plant::time_step`] with the commanded wheel speeds.
     fn step(&mut self, wheels: WheelSpeeds);
-    /// The fixed step [s].
+    /// The fixed step \[s\].
     fn time_step(&self) -> Real;
     /// Whether the plant's own contact model reports the robot touching an obstacle.
     fn in_contact(&self) -> bool {

@@ -65,19 +65,19 @@ impl RapierPlant {
         }
     }
 
-    /// The body's linear velocity [m/s] and turn rate [rad/s].
+    /// The body's linear velocity \[m/s\] and turn rate \[rad/s\].
     pub fn velocity(&self) -> (Vec2, Real) {
         let body = &self.world.bodies[self.robot];
         (from_glam(body.linvel()), body.angvel())
     }
 
-    /// rapier's contact tolerance (its allowed linear error) [m]: a contact the solver pushed
+    /// rapier's contact tolerance (its allowed linear error) \[m\]: a contact the solver pushed
     /// on within this gap counts as touching.
     pub fn contact_tolerance(&self) -> Real {
         self.contact_tolerance
     }
 
-    /// The deepest penetration rapier's soft contacts let through [m]: its prediction distance
+    /// The deepest penetration rapier's soft contacts let through \[m\]: its prediction distance
     /// (0.2 mm at the default length unit). Measured worst over 400 random drives at the wheel
     /// limit among random obstacles: 0.11 mm.
     pub fn penetration_tolerance(&self) -> Real {

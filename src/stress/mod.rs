@@ -27,19 +27,19 @@ pub struct EpisodeRecord {
     pub outcome: Outcome,
     /// Certificate verdict.
     pub verdict: Verdict,
-    /// Path length [m].
+    /// Path length \[m\].
     pub path_length_m: f64,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub sim_time_s: f64,
-    /// Minimum clearance [m].
+    /// Minimum clearance \[m\].
     pub min_clearance_m: f64,
     /// Control steps.
     pub steps: usize,
-    /// Largest tracking error during avoidance [m].
+    /// Largest tracking error during avoidance \[m\].
     pub max_tracking_error_m: f64,
-    /// Mean tracking error during avoidance [m].
+    /// Mean tracking error during avoidance \[m\].
     pub mean_tracking_error_m: f64,
-    /// Mean controller step [ns] (wall clock: not part of determinism).
+    /// Mean controller step \[ns\] (wall clock: not part of determinism).
     pub controller_step_ns: f64,
 }
 

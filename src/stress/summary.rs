@@ -47,17 +47,17 @@ pub struct Summary {
     pub stuck: usize,
     /// reached / maps.
     pub success_rate: f64,
-    /// Path length [m], reached runs.
+    /// Path length \[m\], reached runs.
     pub path_length_m: Distribution,
-    /// Simulated time [s], reached runs.
+    /// Simulated time \[s\], reached runs.
     pub sim_time_s: Distribution,
-    /// Minimum clearance [m], all runs.
+    /// Minimum clearance \[m\], all runs.
     pub min_clearance_m: Distribution,
-    /// Largest tracking error during avoidance [m], all runs.
+    /// Largest tracking error during avoidance \[m\], all runs.
     pub max_tracking_error_m: Distribution,
-    /// Mean tracking error during avoidance [m], runs that avoided something.
+    /// Mean tracking error during avoidance \[m\], runs that avoided something.
     pub mean_tracking_error_m: Distribution,
-    /// Mean controller step [ns] per episode (wall clock).
+    /// Mean controller step \[ns\] per episode (wall clock).
     pub controller_step_ns: Distribution,
 }
 
@@ -168,7 +168,7 @@ pub struct StressReport {
     pub comparison: Option<Comparison>,
     /// Episodes per second of wall time (not deterministic).
     pub episodes_per_s: f64,
-    /// Wall time [s] (summed over shards when merged; not deterministic).
+    /// Wall time \[s\] (summed over shards when merged; not deterministic).
     pub wall_time_s: f64,
     /// Every episode, in index order.
     pub episodes: Vec<EpisodeRecord>,
