@@ -107,3 +107,25 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(crate::common::proptest_config(64))]
+
+    /// The grid walk of action selection finds exactly what testing every obstacle finds.
+    #[test]
+    fn grid_selection_equals_the_full_scan(
+        seed in 0u64..1000,
+        n in prop_oneof![Just(10usize), Just(300), Just(3000)],
+        rule in prop_oneof![Just(hybridnav::action_selection::SelectionRule::Proposed), Just(hybridnav::action_selection::SelectionRule::Standard)],
+    ) {
+        let config = Config::default();
+        let map = hybridnav::bench::scene(n, seed);
+        let set = obstacle_set(&map, &config);
+        let target = map.target.to_vec();
+        for p in hybridnav::bench::probe_poses(&map, 50, seed) {
+            let grid = set.select_by_rule(rule, p.position(), target).map(|a| a.index);
+            let scan = set.select_by_scan(rule, p.position(), target).map(|a| a.index);
+            prop_assert_eq!(grid, scan, "at {:?}", p);
+        }
+    }
+}
