@@ -2,9 +2,10 @@
 //! selection over N obstacles, and the full hybrid step with 30 obstacles.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use hybridnav::action_selection::ObstacleSet;
 use hybridnav::action_selection::SelectionRule;
 use hybridnav::attraction::AttractionController;
-use hybridnav::bench::{AvoidanceBench, fuzzy_inputs, obstacle_set, probe_poses, recorded_poses, scene};
+use hybridnav::bench::{AvoidanceBench, fuzzy_inputs, probe_poses, recorded_poses, scene};
 use hybridnav::math::Vec2;
 use hybridnav::{Config, ControllerKind, HybridController};
 use std::hint::black_box;
@@ -58,7 +59,7 @@ fn selection(c: &mut Criterion) {
     let mut group = c.benchmark_group("selection");
     for n in [10, 100, 1_000, 10_000, 100_000] {
         let map = scene(n, 4);
-        let set = obstacle_set(&map, &config);
+        let set = ObstacleSet::for_map(&map, &config);
         let probes = probe_poses(&map, 1024, 5);
         let target = map.target.to_vec();
         let mut i = 0;
@@ -78,7 +79,7 @@ fn hybrid(c: &mut Criterion) {
     let config = Config::default();
     let map = scene(30, 1);
     let poses = recorded_poses(&map, &config);
-    let set = obstacle_set(&map, &config);
+    let set = ObstacleSet::for_map(&map, &config);
     let target = map.target.to_vec();
     let mut controller = HybridController::new(&config, ControllerKind::Hybrid);
     let mut i = 0;

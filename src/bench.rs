@@ -106,11 +106,6 @@ pub fn time_ns(batches: usize, iters: usize, mut f: impl FnMut(usize)) -> Real {
     samples[samples.len() / 2]
 }
 
-/// The obstacle set of `map` for the default config.
-pub fn obstacle_set(map: &Map, config: &Config) -> ObstacleSet {
-    ObstacleSet::new(&map.obstacles, config.robot.body_radius, &config.selection, map.target.to_vec())
-}
-
 /// One avoidance step (eq. (10)–(21)) on a limit cycle of Rc = 0.07 m, robot near the circle.
 pub struct AvoidanceBench {
     cycle: LimitCycle,
@@ -231,7 +226,7 @@ pub fn quick_bench(config: &Config) -> QuickBench {
         let _ = black_box(avoidance.step(black_box(i)));
     });
     let poses = recorded_poses(&small, config);
-    let set = obstacle_set(&small, config);
+    let set = ObstacleSet::for_map(&small, config);
     let mut controller = HybridController::new(config, ControllerKind::Hybrid);
     let hybrid_step_ns = time_ns(15, poses.len(), |i| {
         if i == 0 {
@@ -241,7 +236,7 @@ pub fn quick_bench(config: &Config) -> QuickBench {
     });
     let selection = |n: usize| {
         let map = scene(n, 4);
-        let set = obstacle_set(&map, config);
+        let set = ObstacleSet::for_map(&map, config);
         let probes = probe_poses(&map, 1024, 5);
         let target = map.target.to_vec();
         time_ns(15, 20_000, |i| {

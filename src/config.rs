@@ -213,8 +213,8 @@ pub struct SelectionConfig {
     /// A new avoidance around the cluster of the last one keeps its direction (SPEC §3's
     /// ping-pong remedy) instead of applying eq. (9) afresh.
     pub inherit_direction: bool,
-    /// Reverse the avoidance direction after this long without 1 cm of progress towards the
-    /// target \[s\] (SPEC §3's endless orbiting); `None` never reverses.
+    /// Reverse the avoidance direction after this long without `episode.stuck_progress` of
+    /// progress towards the target \[s\] (SPEC §3's endless orbiting); `None` never reverses.
     pub reverse_after: Option<Real>,
     /// Clearance floor ε of the CBF speed limit \[m\]; `None` disables the filter.
     pub safety_floor: Option<Real>,
@@ -488,6 +488,11 @@ impl Config {
             return Err(ConfigError::Inconsistent("plant.time_step is longer than episode.time_limit"));
         }
         Ok(())
+    }
+
+    /// The plant's wheel base: the controller's L × (1 + `disturbance.wheelbase_mismatch`).
+    pub fn plant_wheel_base(&self) -> Real {
+        self.robot.wheel_base * (1.0 + self.disturbance.wheelbase_mismatch)
     }
 
     /// Parses RON text (`origin` names the file in messages) and validates it.

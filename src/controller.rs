@@ -110,6 +110,12 @@ struct Progress {
 }
 
 impl Progress {
+    /// No distance known yet (a new episode).
+    fn forget(&mut self) {
+        self.best = Real::INFINITY;
+        self.since = 0.0;
+    }
+
     fn reset(&mut self, robot: Vec2, target: Vec2) {
         self.best = (target - robot).norm();
         self.since = 0.0;
@@ -156,7 +162,7 @@ impl HybridController {
                 best: Real::INFINITY,
                 since: 0.0,
                 after: config.selection.reverse_after,
-                min_gain: 0.01,
+                min_gain: config.episode.stuck_progress,
             },
         }
     }
@@ -175,8 +181,7 @@ impl HybridController {
     pub fn reset(&mut self) {
         self.avoidance = None;
         self.latched = None;
-        self.progress.best = Real::INFINITY;
-        self.progress.since = 0.0;
+        self.progress.forget();
     }
 
     /// The limit cycle around `obstacles[index]` with the direction of eq. (8)–(9).
@@ -203,10 +208,11 @@ impl HybridController {
         if self.kind == ControllerKind::Fuzzy {
             return self.behaviour_step(pose, target, dt);
         }
-        self.update_selection(pose, target, obstacles, dt);
+        let heading = Vec2::new(pose.heading.cos(), pose.heading.sin());
+        self.update_selection(pose.position(), heading, target, obstacles, dt);
         let mut output = self.behaviour_step(pose, target, dt);
         if let Some(filter) = obstacles.safety_filter() {
-            output.wheels = filter.apply(pose, output.wheels);
+            output.wheels = filter.apply(pose.position(), heading, output.wheels);
         }
         output
     }
@@ -253,9 +259,7 @@ impl HybridController {
     // NOTE: inheriting is the "ping-pong" remedy of SPEC §3: passing from one circle of a
     // cluster to the next in the same direction follows the cluster's outer boundary, where
     // eq. (9) per obstacle can send the robot back and forth between two of them.
-    fn update_selection(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) {
-        let robot = pose.position();
-        let heading = Vec2::new(pose.heading.cos(), pose.heading.sin());
+    fn update_selection(&mut self, robot: Vec2, heading: Vec2, target: Vec2, obstacles: &ObstacleSet, dt: Real) {
         let active = self.avoidance.map(|a| a.obstacle);
         match obstacles.select(self.rule, robot, heading, target, active) {
             None => {

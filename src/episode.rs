@@ -8,7 +8,6 @@ use crate::disturbance::Disturbance;
 use crate::map::Map;
 use crate::math::{Pose, Real};
 use crate::plant::{KinematicPlant, Plant, RapierPlant};
-use crate::safety_filter::SafetyFilter;
 use serde::Serialize;
 use std::time::Instant;
 
@@ -131,8 +130,7 @@ pub fn run_map(map: &Map, settings: &RunSettings, observe: impl FnMut(&StepRecor
             run_loop(&mut plant, map, settings, observe)
         }
         PlantKind::Kinematic => {
-            let wheel_base = c.robot.wheel_base * (1.0 + c.disturbance.wheelbase_mismatch);
-            let mut plant = KinematicPlant::new(map.start, wheel_base, c.plant.time_step);
+            let mut plant = KinematicPlant::new(map.start, c.plant_wheel_base(), c.plant.time_step);
             run_loop(&mut plant, map, settings, observe)
         }
     }
@@ -148,18 +146,7 @@ pub fn run_loop<P: Plant>(
     let c = &settings.config;
     let rr = c.robot.body_radius;
     let target = map.target.to_vec();
-    let mut obstacles = ObstacleSet::new(&map.obstacles, rr, &c.selection, target);
-    if let Some(floor) = c.selection.safety_floor {
-        let filter = SafetyFilter::new(
-            &map.obstacles,
-            rr,
-            floor,
-            c.selection.safety_rate,
-            c.robot.wheel_base,
-            c.robot.wheel_speed_max,
-        );
-        obstacles = obstacles.with_safety_filter(filter);
-    }
+    let obstacles = ObstacleSet::for_map(map, c);
     let mut controller = HybridController::new(c, settings.controller);
     let mut certificate = Certificate::new(&map.obstacles, rr, c.selection.safety_margin, map.start.position());
     let dt = plant.time_step();

@@ -3,7 +3,8 @@
 
 use crate::action_selection::{Annoyance, SelectionRule, annoyance};
 use crate::clusters::{convergence_radius_for, overlap_components};
-use crate::config::SelectionConfig;
+use crate::config::{Config, SelectionConfig};
+use crate::map::Map;
 use crate::math::{Real, Vec2};
 use crate::obstacle::Obstacle;
 use crate::safety_filter::SafetyFilter;
@@ -44,10 +45,16 @@ impl ObstacleSet {
         }
     }
 
-    /// Adds the CBF speed limit over the map's real obstacles (see [`SafetyFilter`]).
-    pub fn with_safety_filter(mut self, filter: SafetyFilter) -> Self {
-        self.safety = Some(filter);
-        self
+    /// The set the controller uses for `map` under `config`: [`ObstacleSet::new`] plus the
+    /// CBF speed limit over the map's obstacles when `selection.safety_floor` is set.
+    pub fn for_map(map: &Map, config: &Config) -> Self {
+        let (rr, s) = (config.robot.body_radius, &config.selection);
+        let mut set = Self::new(&map.obstacles, rr, s, map.target.to_vec());
+        set.safety = s.safety_floor.map(|floor| {
+            let (wheel_base, top_speed) = (config.robot.wheel_base, config.robot.wheel_speed_max);
+            SafetyFilter::new(&map.obstacles, rr, floor, s.safety_rate, wheel_base, top_speed)
+        });
+        set
     }
 
     /// The CBF speed limit, when enabled.

@@ -7,7 +7,7 @@
 //! exponentially towards the floor ε and never crosses it. The turn rate is left alone, so a
 //! blocked robot still turns in place.
 
-use crate::math::{Pose, Real, Vec2};
+use crate::math::{Real, Vec2};
 use crate::obstacle::Obstacle;
 use crate::robot::WheelSpeeds;
 use crate::spatial_grid::SpatialGrid;
@@ -40,26 +40,28 @@ impl SafetyFilter {
         Self { grid: SpatialGrid::new(&centres, reach), bodies: bodies.to_vec(), body_radius, floor, rate, wheel_base }
     }
 
-    /// The wheel command with its forward speed limited so that no obstacle's clearance
-    /// approaches faster than α·(c − ε); the turn rate is unchanged.
+    /// The wheel command for the robot at `position` facing `heading` (unit vector), its
+    /// forward speed limited so that no obstacle's clearance approaches faster than α·(c − ε);
+    /// the turn rate is unchanged.
     #[inline]
-    pub fn apply(&self, pose: Pose, wheels: WheelSpeeds) -> WheelSpeeds {
+    pub fn apply(&self, position: Vec2, heading: Vec2, wheels: WheelSpeeds) -> WheelSpeeds {
         let (v, w) = wheels.to_unicycle(self.wheel_base);
         if v == 0.0 {
             return wheels;
         }
-        let p = pose.position();
-        let heading = Vec2::new(pose.heading.cos(), pose.heading.sin());
+        let direction = heading * v.signum();
         let mut limited = v.abs();
-        self.grid.for_each_near(p, |i| {
+        self.grid.for_each_near(position, |i| {
             let o = &self.bodies[i];
-            let rel = o.centre() - p;
-            let distance = rel.norm();
-            let closing = v.signum() * rel.dot(&heading) / distance.max(1e-12);
-            if closing > 0.0 {
-                let clearance = distance - self.body_radius - o.radius;
-                limited = limited.min((self.rate * (clearance - self.floor)).max(0.0) / closing);
+            let rel = o.centre() - position;
+            let towards = rel.dot(&direction);
+            if towards <= 0.0 {
+                return;
             }
+            let distance = rel.norm();
+            let clearance = distance - self.body_radius - o.radius;
+            // v·cos θ ≤ α·(c − ε), cos θ = towards / distance.
+            limited = limited.min((self.rate * (clearance - self.floor)).max(0.0) * distance / towards);
         });
         if limited >= v.abs() { wheels } else { WheelSpeeds::from_unicycle(v.signum() * limited, w, self.wheel_base) }
     }

@@ -1,7 +1,8 @@
 //! Zero heap allocations per control step and per certificate step after warm-up, counted by
 //! a global allocator that tallies the current thread's allocations only.
 
-use hybridnav::bench::{obstacle_set, recorded_poses, scene};
+use hybridnav::action_selection::ObstacleSet;
+use hybridnav::bench::{recorded_poses, scene};
 use hybridnav::certificate::Certificate;
 use hybridnav::{Config, ControllerKind, HybridController};
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -45,7 +46,7 @@ fn control_and_certificate_steps_allocate_nothing() {
         let map = scene(n, 1);
         let poses = recorded_poses(&map, &config);
         assert!(poses.len() > 500);
-        let set = obstacle_set(&map, &config);
+        let set = ObstacleSet::for_map(&map, &config);
         let target = map.target.to_vec();
         let mut controller = HybridController::new(&config, ControllerKind::Hybrid);
         let mut certificate = Certificate::new(

@@ -2,7 +2,7 @@
 //! non-finite input is refused before the controller, the plant never penetrates an obstacle
 //! deeper than rapier's penetration tolerance (its prediction distance).
 
-use hybridnav::bench::obstacle_set;
+use hybridnav::action_selection::ObstacleSet;
 use hybridnav::map::{Map, Point};
 use hybridnav::math::Pose;
 use hybridnav::obstacle::Obstacle;
@@ -41,7 +41,7 @@ proptest! {
         let mut config = Config::default();
         config.selection.rule = rule;
         let map = Map { name: None, start: poses[0], target: Point { x: target.0, y: target.1 }, obstacles };
-        let set = obstacle_set(&map, &config);
+        let set = ObstacleSet::for_map(&map, &config);
         let mut controller = HybridController::new(&config, ControllerKind::Hybrid);
         let limit = config.robot.wheel_speed_max;
         for p in poses {
@@ -120,7 +120,7 @@ proptest! {
     ) {
         let config = Config::default();
         let map = hybridnav::bench::scene(n, seed);
-        let set = obstacle_set(&map, &config);
+        let set = ObstacleSet::for_map(&map, &config);
         let target = map.target.to_vec();
         for p in hybridnav::bench::probe_poses(&map, 50, seed) {
             let grid = set.select_by_rule(rule, p.position(), target).map(|a| a.index);

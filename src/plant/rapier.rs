@@ -58,7 +58,7 @@ impl RapierPlant {
             mass: p.mass,
             // NOTE: solid disc, I = ½·m·Rr².
             inertia: 0.5 * p.mass * rr * rr,
-            wheel_base: config.robot.wheel_base * (1.0 + config.disturbance.wheelbase_mismatch),
+            wheel_base: config.plant_wheel_base(),
             max_dv: p.max_linear_accel * p.time_step,
             max_dw: p.max_angular_accel * p.time_step,
             max_dlat: p.max_lateral_accel * p.time_step,
