@@ -2,17 +2,17 @@
 //! selection over N obstacles, and the full hybrid step with 30 obstacles.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use hybridnav::action_selection::ObstacleSet;
-use hybridnav::action_selection::SelectionRule;
-use hybridnav::attraction::AttractionController;
-use hybridnav::bench::{AvoidanceBench, fuzzy_inputs, probe_poses, recorded_poses, scene};
+use hybridnav::controller::ObstacleSet;
+use hybridnav::experiments::bench::{AvoidanceBench, fuzzy_inputs, probe_poses, recorded_poses, scene};
 use hybridnav::math::Vec2;
+use hybridnav::paper::action_selection::SelectionRule;
+use hybridnav::paper::attraction::AttractionController;
 use hybridnav::{Config, ControllerKind, HybridController};
 use std::hint::black_box;
 
 fn fuzzy(c: &mut Criterion) {
     let config = Config::default();
-    let attraction = AttractionController::new(&config);
+    let attraction = AttractionController::new(&config.fuzzy, &config.robot);
     let inputs = fuzzy_inputs(1024, 6);
     let mut group = c.benchmark_group("fuzzy");
     let mut i = 0;

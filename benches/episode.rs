@@ -1,8 +1,8 @@
 //! Whole-episode benches: `maps/paper-fig15.ron`, and 100 sparse stress maps on one thread.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use hybridnav::clutter::{ClutterSpec, Density, generate};
-use hybridnav::episode::{RunSettings, run_map};
+use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
+use hybridnav::sim::episode::{RunSettings, run_map};
 use hybridnav::{Config, ControllerKind, Map};
 use std::hint::black_box;
 

@@ -3,10 +3,10 @@
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use hybridnav::Config;
-use hybridnav::bench::{BareWorld, open_line_scene, recorded_poses, scene};
-use hybridnav::certificate::Certificate;
-use hybridnav::plant::{Plant, RapierPlant};
-use hybridnav::robot::WheelSpeeds;
+use hybridnav::experiments::bench::{BareWorld, open_line_scene, recorded_poses, scene};
+use hybridnav::paper::robot::WheelSpeeds;
+use hybridnav::sim::certificate::Certificate;
+use hybridnav::sim::plant::{Plant, RapierPlant};
 use std::hint::black_box;
 
 fn plant(c: &mut Criterion) {

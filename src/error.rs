@@ -3,55 +3,8 @@
 use crate::math::Real;
 use thiserror::Error;
 
-/// A configuration value the controller cannot use.
-#[derive(Debug, Error, PartialEq)]
-pub enum ConfigError {
-    /// A value that must be a finite positive number.
-    #[error("{field} must be finite and > 0 (got {value:?})")]
-    NotPositive {
-        /// Dotted field path.
-        field: &'static str,
-        /// The rejected value.
-        value: Real,
-    },
-    /// A value that must be finite.
-    #[error("{field} must be finite (got {value:?})")]
-    NotFinite {
-        /// Dotted field path.
-        field: &'static str,
-        /// The rejected value.
-        value: Real,
-    },
-    /// A value that must not be negative.
-    #[error("{field} must be >= 0 (got {value:?})")]
-    Negative {
-        /// Dotted field path.
-        field: &'static str,
-        /// The rejected value.
-        value: Real,
-    },
-    /// A value outside the range the tool accepts.
-    #[error("{field} must lie in [{min:?}, {max:?}] (got {value:?})")]
-    OutOfRange {
-        /// Dotted field path.
-        field: &'static str,
-        /// The rejected value.
-        value: Real,
-        /// Smallest accepted.
-        min: Real,
-        /// Largest accepted.
-        max: Real,
-    },
-    /// Membership centres that do not span a domain.
-    #[error("{field} must be strictly increasing (the domain is empty or inverted)")]
-    EmptyDomain {
-        /// Dotted field path.
-        field: &'static str,
-    },
-    /// Values that are fine alone but not together.
-    #[error("{0}")]
-    Inconsistent(&'static str),
-}
+/// A configuration value the controller cannot use (defined beside the numeric checks).
+pub use crate::math::ParamError as ConfigError;
 
 /// A map that is well-formed RON but impossible.
 #[derive(Debug, Error, PartialEq)]

@@ -6,55 +6,32 @@
 //! when an obstacle is annoying the robot follows a limit cycle around it, tracked by a
 //! sliding-mode controller; an action-selection block switches between the two.
 //!
-//! | module | paper |
+//! | module | what |
 //! |---|---|
-//! | [`robot`] | differential drive, eq. (1); wheels, eq. (14)–(15) |
-//! | [`fuzzy`], [`attraction`] | attraction to the target, eq. (2)–(6), Tables 1–2 |
-//! | [`action_selection`] | annoying obstacles, §3.2 |
-//! | [`limit_cycle`] | limit cycle and direction, eq. (7)–(9) |
-//! | [`sliding_mode`] | path following, eq. (10)–(21) |
-//! | [`controller`] | the hybrid controller, Figure 2 |
-//! | [`obstacle_set`], [`clusters`], [`spatial_grid`] | per-map index for selection, SPEC §3's open cases |
-//! | [`safety_filter`] | CBF speed limit (ours) |
-//! | [`plant`], [`certificate`], [`episode`] | rapier2d plant, parry2d clearance certificate, closed loop |
-//! | [`clutter`], [`stress`], [`sweep`] | random maps, parallel batches, disturbance sweeps |
-//! | [`disturbance`], [`pid_tracker`] | noise, bias, lag, mismatch; the PID baseline |
-//! | [`bench`](mod@bench), [`plot`], [`report`], [`trace`], [`surface`] | timing, SVG, JSON, CSV, control surface |
+//! | [`paper`] | the paper's blocks only: eq. (1)–(21), Tables 1–2, §3.2, Figure 2 |
+//! | [`extensions`] | our additions, one file each, each with its switch and NOTE |
+//! | [`controller`] | the shipped controller composing both; per-map obstacle index |
+//! | [`sim`] | rapier2d plant, disturbances, parry2d clearance certificate, closed loop |
+//! | [`scenario`] | maps, obstacles, the seeded clutter generator |
+//! | [`experiments`] | stress batches, sweeps, the ablation ladder, timing, control surface |
+//! | [`output`] | JSON and text reports, CSV traces, SVG plots |
+//! | [`config`] | nests every block's parameters; presets `paper` and `hybridnav` |
 //!
 //! Equation numbers are the paper's; `../shared/SPEC.md` fixes what the paper leaves open.
-//! Departures from the paper are marked `NOTE:` in the source.
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
-pub mod action_selection;
-pub mod attraction;
-pub mod certificate;
 pub mod config;
 pub mod controller;
-pub mod episode;
 pub mod error;
-pub mod fuzzy;
-pub mod limit_cycle;
-pub mod map;
+pub mod experiments;
+pub mod extensions;
 pub mod math;
-pub mod obstacle;
-pub mod plant;
-pub mod robot;
-pub mod sliding_mode;
+pub mod output;
+pub mod paper;
+pub mod scenario;
+pub mod sim;
 
-pub use config::Config;
+pub use config::{Config, Preset};
 pub use controller::{ControllerKind, HybridController};
-pub use map::Map;
-pub mod bench;
-pub mod clusters;
-pub mod clutter;
-pub mod disturbance;
-pub mod obstacle_set;
-pub mod pid_tracker;
-pub mod plot;
-pub mod report;
-pub mod safety_filter;
-pub mod spatial_grid;
-pub mod stress;
-pub mod surface;
-pub mod sweep;
-pub mod trace;
+pub use scenario::Map;

@@ -1,7 +1,8 @@
-//! Scalar, vector and pose types, angle wrapping, and the one place where the controller's
-//! nalgebra types meet rapier/parry's glam types.
+//! Scalar, vector and pose types, angle wrapping, numeric checks for parameters, and the one
+//! place where the controller's nalgebra types meet rapier/parry's glam types.
 
-use serde::{Deserialize, Serialize};
+use serde::de::Error as _;
+use serde::{Deserialize, Deserializer, Serialize};
 
 /// The scalar type of the whole crate (rapier2d-f64 and parry2d-f64 use the same).
 pub type Real = f64;
@@ -33,13 +34,13 @@ pub fn wrap_angle(angle: Real) -> Real {
 #[serde(deny_unknown_fields)]
 pub struct Pose {
     /// x \[m\].
-    #[serde(deserialize_with = "crate::map::finite")]
+    #[serde(deserialize_with = "finite_number")]
     pub x: Real,
     /// y \[m\].
-    #[serde(deserialize_with = "crate::map::finite")]
+    #[serde(deserialize_with = "finite_number")]
     pub y: Real,
     /// Heading α \[rad\], counter-clockwise from the world X axis.
-    #[serde(deserialize_with = "crate::map::finite")]
+    #[serde(deserialize_with = "finite_number")]
     pub heading: Real,
 }
 
@@ -83,5 +84,109 @@ pub mod glam_boundary {
     #[inline]
     pub fn from_glam(v: GlamVec2) -> Vec2 {
         Vec2::new(v.x, v.y)
+    }
+}
+
+/// A parameter value the controller cannot use; every variant names the field by its dotted
+/// path in the config file.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum ParamError {
+    /// A value that must be a finite positive number.
+    #[error("{field} must be finite and > 0 (got {value:?})")]
+    NotPositive {
+        /// Dotted field path.
+        field: &'static str,
+        /// The rejected value.
+        value: Real,
+    },
+    /// A value that must be finite.
+    #[error("{field} must be finite (got {value:?})")]
+    NotFinite {
+        /// Dotted field path.
+        field: &'static str,
+        /// The rejected value.
+        value: Real,
+    },
+    /// A value that must not be negative.
+    #[error("{field} must be >= 0 (got {value:?})")]
+    Negative {
+        /// Dotted field path.
+        field: &'static str,
+        /// The rejected value.
+        value: Real,
+    },
+    /// A value outside the range the tool accepts.
+    #[error("{field} must lie in [{min:?}, {max:?}] (got {value:?})")]
+    OutOfRange {
+        /// Dotted field path.
+        field: &'static str,
+        /// The rejected value.
+        value: Real,
+        /// Smallest accepted.
+        min: Real,
+        /// Largest accepted.
+        max: Real,
+    },
+    /// Membership centres that do not span a domain.
+    #[error("{field} must be strictly increasing (the domain is empty or inverted)")]
+    EmptyDomain {
+        /// Dotted field path.
+        field: &'static str,
+    },
+    /// Values that are fine alone but not together.
+    #[error("{0}")]
+    Inconsistent(&'static str),
+}
+
+/// `Ok` when `value` is finite and > 0.
+pub fn check_positive(field: &'static str, value: Real) -> Result<(), ParamError> {
+    if value.is_finite() && value > 0.0 { Ok(()) } else { Err(ParamError::NotPositive { field, value }) }
+}
+
+/// `Ok` when `value` is finite.
+pub fn check_finite(field: &'static str, value: Real) -> Result<(), ParamError> {
+    if value.is_finite() { Ok(()) } else { Err(ParamError::NotFinite { field, value }) }
+}
+
+/// `Ok` when `value` is finite and ≥ 0.
+pub fn check_non_negative(field: &'static str, value: Real) -> Result<(), ParamError> {
+    check_finite(field, value)?;
+    if value >= 0.0 { Ok(()) } else { Err(ParamError::Negative { field, value }) }
+}
+
+/// `Ok` when `value` is finite and in [min, max].
+pub fn check_range(field: &'static str, value: Real, min: Real, max: Real) -> Result<(), ParamError> {
+    if value.is_finite() && (min..=max).contains(&value) {
+        Ok(())
+    } else {
+        Err(ParamError::OutOfRange { field, value, min, max })
+    }
+}
+
+/// `Ok` when the values are finite and strictly increasing.
+pub fn check_increasing<const N: usize>(field: &'static str, values: &[Real; N]) -> Result<(), ParamError> {
+    for &v in values {
+        check_finite(field, v)?;
+    }
+    if values.windows(2).all(|w| w[0] < w[1]) { Ok(()) } else { Err(ParamError::EmptyDomain { field }) }
+}
+
+/// serde: a number that must be finite (NaN and ±inf are refused where they stand).
+pub fn finite_number<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Real, D::Error> {
+    let value = Real::deserialize(deserializer)?;
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(D::Error::custom(format!("expected a finite number, found {value}")))
+    }
+}
+
+/// serde: a radius, finite and > 0.
+pub fn positive_number<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Real, D::Error> {
+    let value = Real::deserialize(deserializer)?;
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(D::Error::custom(format!("radius must be a finite number > 0, found {value}")))
     }
 }

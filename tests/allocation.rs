@@ -1,9 +1,9 @@
 //! Zero heap allocations per control step and per certificate step after warm-up, counted by
 //! a global allocator that tallies the current thread's allocations only.
 
-use hybridnav::action_selection::ObstacleSet;
-use hybridnav::bench::{recorded_poses, scene};
-use hybridnav::certificate::Certificate;
+use hybridnav::controller::ObstacleSet;
+use hybridnav::experiments::bench::{recorded_poses, scene};
+use hybridnav::sim::certificate::Certificate;
 use hybridnav::{Config, ControllerKind, HybridController};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

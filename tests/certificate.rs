@@ -1,8 +1,8 @@
 use crate::common::{run, shipped_maps};
-use hybridnav::action_selection::SelectionRule;
-use hybridnav::certificate::{Certificate, Verdict};
-use hybridnav::episode::PlantKind;
 use hybridnav::math::Vec2;
+use hybridnav::paper::action_selection::SelectionRule;
+use hybridnav::sim::certificate::{Certificate, Verdict};
+use hybridnav::sim::episode::PlantKind;
 use hybridnav::{Config, ControllerKind, Map};
 
 /// Brute force: 64 samples per step of the recorded straight motion, every obstacle.
@@ -47,7 +47,7 @@ fn certificate_agrees_with_dense_sampling_on_every_shipped_map() {
 /// jumps over the obstacle's edge.
 #[test]
 fn contact_between_samples_is_caught_by_the_swept_check() {
-    let obstacles = [hybridnav::obstacle::Obstacle::new(0.0, 0.05, 0.01)];
+    let obstacles = [hybridnav::scenario::Obstacle::new(0.0, 0.05, 0.01)];
     let rr = 0.035;
     let start = Vec2::new(-0.1, 0.0);
     let mut c = Certificate::new(&obstacles, rr, 0.01, start);

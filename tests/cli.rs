@@ -64,7 +64,7 @@ fn trace_and_plot_are_written_for_a_good_run() {
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     let csv = std::fs::read_to_string(&trace).expect("trace written");
     let mut lines = csv.lines();
-    assert_eq!(lines.next(), Some(hybridnav::trace::TRACE_HEADER));
+    assert_eq!(lines.next(), Some(hybridnav::output::trace::TRACE_HEADER));
     let rows: Vec<&str> = lines.collect();
     assert!(rows.len() > 500);
     assert!(rows.iter().any(|r| r.contains(",avoidance,1,")), "second obstacle avoided");

@@ -1,5 +1,5 @@
 use hybridnav::Config;
-use hybridnav::clutter::{ClutterSpec, Density, generate};
+use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
 use proptest::prelude::*;
 
 fn spec(n: usize, density: Density) -> ClutterSpec {
@@ -15,7 +15,7 @@ proptest! {
         let s = spec(n, Density::Sparse);
         let map = generate(seed, &s).expect("sparse map fits");
         prop_assert_eq!(map.obstacles.len(), n);
-        let rc = |o: &hybridnav::obstacle::Obstacle| o.convergence_radius(s.body_radius, s.safety_margin);
+        let rc = |o: &hybridnav::scenario::Obstacle| o.convergence_radius(s.body_radius, s.safety_margin);
         for (i, a) in map.obstacles.iter().enumerate() {
             prop_assert!(a.radius >= s.min_radius && a.radius <= s.max_radius);
             prop_assert!((0.0..=1.0).contains(&a.x) && (0.0..=1.0).contains(&a.y));

@@ -1,7 +1,7 @@
 //! Shared helpers: shipped maps, runs on either plant.
 
-use hybridnav::action_selection::SelectionRule;
-use hybridnav::episode::{EpisodeResult, PlantKind, RunSettings, StepRecord, run_map};
+use hybridnav::paper::action_selection::SelectionRule;
+use hybridnav::sim::episode::{EpisodeResult, PlantKind, RunSettings, StepRecord, run_map};
 use hybridnav::{Config, ControllerKind, Map};
 use std::path::{Path, PathBuf};
 

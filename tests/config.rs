@@ -17,7 +17,7 @@ fn partial_config_keeps_defaults_for_the_rest() {
         .expect("valid");
     assert_eq!(c.robot.wheel_speed_max, 0.2);
     assert_eq!(c.robot.body_radius, Config::default().robot.body_radius);
-    assert_eq!(c.selection.rule, hybridnav::action_selection::SelectionRule::Standard);
+    assert_eq!(c.selection.rule, hybridnav::paper::action_selection::SelectionRule::Standard);
 }
 
 #[test]

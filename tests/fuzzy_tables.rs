@@ -1,43 +1,87 @@
 use hybridnav::Config;
-use hybridnav::attraction::AttractionController;
-use hybridnav::config::TNorm;
-use hybridnav::fuzzy::{SugenoInference, TABLE_1_RIGHT, TABLE_2_LEFT};
+use hybridnav::paper::attraction::AttractionController;
+use hybridnav::paper::fuzzy::{Level, SugenoInference, TABLE_1_RIGHT, TABLE_2_LEFT, TNorm};
 
-fn inference(config: &Config) -> SugenoInference {
-    SugenoInference::new(&config.fuzzy, config.robot.nav_speed)
+/// Tables 1 (VR) and 2 (VL) typed here from the paper (SPEC §2), independently of the crate:
+/// rows d = VS S M L VL, columns φ = NL NM NS Z PS PM PL.
+const PAPER_TABLE_1: [&str; 5] =
+    ["S S Z Z S M L", "M S S S M L VL", "L M S M L VL VL", "L L M L VL VL VL", "VL VL VL VL VL VL VL"];
+const PAPER_TABLE_2: [&str; 5] =
+    ["L M S Z Z S S", "VL L M S S S M", "VL VL L M S M L", "VL VL VL L M L L", "VL VL VL VL VL VL VL"];
+
+/// The paper's consequent values as fractions of v_nav (SPEC §2, Figure 7).
+fn paper_level(name: &str) -> f64 {
+    match name {
+        "Z" => 0.0,
+        "S" => 0.25,
+        "M" => 0.5,
+        "L" => 0.75,
+        "VL" => 1.0,
+        other => panic!("not a level: {other}"),
+    }
 }
 
-/// At each pair of centres the output lies closest to that cell's consequent: among the
-/// consequent values of the cell and its neighbours, the output orders the same way as the
-/// table does (a higher-valued neighbour stays above, a lower one below, up to blending).
+fn level_name(level: Level) -> &'static str {
+    match level {
+        Level::Z => "Z",
+        Level::S => "S",
+        Level::M => "M",
+        Level::L => "L",
+        Level::VL => "VL",
+    }
+}
+
+/// All 70 cells: the crate's tables equal the paper's, cell by cell, and at each pair of set
+/// centres the inference output is the cell's consequent blended only with its neighbours:
+/// it lies within the range of the cell and its 8 neighbours (up to the leak of rules two sets
+/// away), and nearer the cell's value than any neighbour that differs from it by two levels
+/// or more.
 #[test]
-fn each_cell_of_tables_1_and_2_dominates_at_its_centres() {
+fn tables_1_and_2_match_the_paper_cell_by_cell_in_tables_and_outputs() {
     let config = Config::default();
     let f = &config.fuzzy;
-    let fis = inference(&config);
     let v = config.robot.nav_speed;
-    for (name, table, pick) in [("Table 1 (VR)", &TABLE_1_RIGHT, 0), ("Table 2 (VL)", &TABLE_2_LEFT, 1)] {
+    let fis = inference(&config);
+    for (name, paper, crate_table, right) in
+        [("Table 1 (VR)", PAPER_TABLE_1, TABLE_1_RIGHT, true), ("Table 2 (VL)", PAPER_TABLE_2, TABLE_2_LEFT, false)]
+    {
+        let cells: Vec<Vec<&str>> = paper.iter().map(|row| row.split(' ').collect()).collect();
         for i in 0..5 {
+            assert_eq!(cells[i].len(), 7);
             for j in 0..7 {
+                assert_eq!(level_name(crate_table[i][j]), cells[i][j], "{name} cell ({i},{j}) differs from the paper");
                 let out = fis.evaluate(f.distance_centres[i], f.angle_centres[j]);
-                let out = if pick == 0 { out.right } else { out.left };
-                let own = f.levels[table[i][j].index()] * v;
-                let neighbours = [(i.wrapping_sub(1), j), (i + 1, j), (i, j.wrapping_sub(1)), (i, j + 1)];
-                for (ni, nj) in neighbours {
-                    if ni >= 5 || nj >= 7 {
-                        continue;
+                let out = if right { out.right } else { out.left };
+                let own = paper_level(cells[i][j]) * v;
+                let mut lo = own;
+                let mut hi = own;
+                for di in -1i32..=1 {
+                    for dj in -1i32..=1 {
+                        let (ni, nj) = (i as i32 + di, j as i32 + dj);
+                        if (0..5).contains(&ni) && (0..7).contains(&nj) {
+                            let other = paper_level(cells[ni as usize][nj as usize]) * v;
+                            lo = lo.min(other);
+                            hi = hi.max(other);
+                            if (other - own).abs() >= 0.5 * v - 1e-12 {
+                                assert!(
+                                    (out - own).abs() < (out - other).abs(),
+                                    "{name} ({i},{j}): output {out:.4} nearer neighbour {other:.4} than own {own:.4}"
+                                );
+                            }
+                        }
                     }
-                    let other = f.levels[table[ni][nj].index()] * v;
-                    // The cell's own rule dominates: the output is nearer its own value than
-                    // the neighbour's, and on the own side of the midpoint.
-                    assert!(
-                        (out - own).abs() <= (out - other).abs() + 1e-12,
-                        "{name} cell ({i},{j}): output {out:.4} nearer neighbour ({ni},{nj}) = {other:.4} than own {own:.4}"
-                    );
                 }
+                // Rules two sets away weigh 1/16 at most: the output leaves the neighbourhood's
+                // range by less than 2 % of v_nav.
+                let leak = 0.02 * v;
+                assert!(lo - leak <= out && out <= hi + leak, "{name} ({i},{j}): {out:.4} outside [{lo}, {hi}]");
             }
         }
     }
+}
+
+fn inference(config: &Config) -> SugenoInference {
+    SugenoInference::new(&config.fuzzy, config.robot.nav_speed)
 }
 
 #[test]
@@ -102,9 +146,10 @@ fn min_t_norm_and_uneven_sets_take_the_general_path() {
 fn attraction_saturates_keeping_curvature() {
     let mut config = Config::default();
     config.robot.wheel_speed_max = 0.1;
-    let controller = AttractionController::new(&config);
-    let unsat = AttractionController::new(&Config::default());
-    let inputs = hybridnav::attraction::TargetInputs { distance: 0.6, bearing: 1.0 };
+    let controller = AttractionController::new(&config.fuzzy, &config.robot);
+    let defaults = Config::default();
+    let unsat = AttractionController::new(&defaults.fuzzy, &defaults.robot);
+    let inputs = hybridnav::paper::attraction::TargetInputs { distance: 0.6, bearing: 1.0 };
     let a = controller.command_for(inputs);
     let b = unsat.command_for(inputs);
     assert!(a.right.abs().max(a.left.abs()) <= 0.1 + 1e-12);

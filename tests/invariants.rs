@@ -2,12 +2,12 @@
 //! non-finite input is refused before the controller, the plant never penetrates an obstacle
 //! deeper than rapier's penetration tolerance (its prediction distance).
 
-use hybridnav::action_selection::ObstacleSet;
-use hybridnav::map::{Map, Point};
+use hybridnav::controller::ObstacleSet;
 use hybridnav::math::Pose;
-use hybridnav::obstacle::Obstacle;
-use hybridnav::plant::{Plant, RapierPlant};
-use hybridnav::robot::WheelSpeeds;
+use hybridnav::paper::robot::WheelSpeeds;
+use hybridnav::scenario::Obstacle;
+use hybridnav::scenario::map::{Map, Point};
+use hybridnav::sim::plant::{Plant, RapierPlant};
 use hybridnav::{Config, ControllerKind, HybridController};
 use proptest::prelude::*;
 
@@ -36,7 +36,7 @@ proptest! {
         poses in proptest::collection::vec(pose(), 1..30),
         target in (coordinate(), coordinate()),
         obstacles in obstacles(),
-        rule in prop_oneof![Just(hybridnav::action_selection::SelectionRule::Proposed), Just(hybridnav::action_selection::SelectionRule::Standard)],
+        rule in prop_oneof![Just(hybridnav::paper::action_selection::SelectionRule::Proposed), Just(hybridnav::paper::action_selection::SelectionRule::Standard)],
     ) {
         let mut config = Config::default();
         config.selection.rule = rule;
@@ -116,13 +116,13 @@ proptest! {
     fn grid_selection_equals_the_full_scan(
         seed in 0u64..1000,
         n in prop_oneof![Just(10usize), Just(300), Just(3000)],
-        rule in prop_oneof![Just(hybridnav::action_selection::SelectionRule::Proposed), Just(hybridnav::action_selection::SelectionRule::Standard)],
+        rule in prop_oneof![Just(hybridnav::paper::action_selection::SelectionRule::Proposed), Just(hybridnav::paper::action_selection::SelectionRule::Standard)],
     ) {
         let config = Config::default();
-        let map = hybridnav::bench::scene(n, seed);
+        let map = hybridnav::experiments::bench::scene(n, seed);
         let set = ObstacleSet::for_map(&map, &config);
         let target = map.target.to_vec();
-        for p in hybridnav::bench::probe_poses(&map, 50, seed) {
+        for p in hybridnav::experiments::bench::probe_poses(&map, 50, seed) {
             let grid = set.select_by_rule(rule, p.position(), target).map(|a| a.index);
             let scan = set.select_by_scan(rule, p.position(), target).map(|a| a.index);
             prop_assert_eq!(grid, scan, "at {:?}", p);

@@ -1,5 +1,5 @@
-use hybridnav::limit_cycle::{Direction, LimitCycle, choose_direction, obstacle_frame};
 use hybridnav::math::{Vec2, cross};
+use hybridnav::paper::limit_cycle::{Direction, LimitCycle, choose_direction, obstacle_frame};
 
 fn cycle(direction: Direction) -> LimitCycle {
     LimitCycle { centre: Vec2::new(0.3, -0.2), radius: 1.0, direction, omega0: 1.0, speed_cap: f64::INFINITY }

@@ -1,8 +1,8 @@
 use crate::common::{load, run};
 use hybridnav::ControllerKind;
-use hybridnav::action_selection::SelectionRule;
-use hybridnav::certificate::Verdict;
-use hybridnav::episode::{Outcome, PlantKind};
+use hybridnav::paper::action_selection::SelectionRule;
+use hybridnav::sim::certificate::Verdict;
+use hybridnav::sim::episode::{Outcome, PlantKind};
 
 /// Figures 13–14: start (0, 0, π/4), target (0.20, 0.20), one obstacle near the segment. Both
 /// selections reach the target without contact; `proposed` gives the shorter path.

@@ -1,11 +1,11 @@
 use crate::common::{load, run};
-use hybridnav::action_selection::SelectionRule;
-use hybridnav::certificate::Verdict;
-use hybridnav::episode::{Outcome, PlantKind};
 use hybridnav::math::Pose;
-use hybridnav::obstacle::Obstacle;
-use hybridnav::plant::{Plant, RapierPlant};
-use hybridnav::robot::WheelSpeeds;
+use hybridnav::paper::action_selection::SelectionRule;
+use hybridnav::paper::robot::WheelSpeeds;
+use hybridnav::scenario::Obstacle;
+use hybridnav::sim::certificate::Verdict;
+use hybridnav::sim::episode::{Outcome, PlantKind};
+use hybridnav::sim::plant::{Plant, RapierPlant};
 use hybridnav::{Config, ControllerKind};
 
 /// A robot commanded straight into an obstacle at the hardware wheel limit is stopped by

@@ -2,12 +2,13 @@
 //! stay deterministic, and the sweep reports what it ran.
 
 use crate::common::{load, map_path};
-use hybridnav::config::{DisturbanceConfig, Tracker};
-use hybridnav::disturbance::Disturbance;
-use hybridnav::episode::{Outcome, RunSettings, run_map};
+use hybridnav::controller::Tracker;
 use hybridnav::math::Pose;
-use hybridnav::plant::{Plant, RapierPlant};
-use hybridnav::robot::WheelSpeeds;
+use hybridnav::paper::robot::WheelSpeeds;
+use hybridnav::sim::DisturbanceParams;
+use hybridnav::sim::disturbance::Disturbance;
+use hybridnav::sim::episode::{Outcome, RunSettings, run_map};
+use hybridnav::sim::plant::{Plant, RapierPlant};
 use hybridnav::{Config, ControllerKind};
 use std::process::Command;
 
@@ -21,7 +22,7 @@ fn settings(config: Config, seed: u64) -> RunSettings {
 fn noisy_runs_are_deterministic_per_seed_and_differ_across_seeds() {
     let map = load("paper-fig15.ron");
     let disturbance =
-        DisturbanceConfig { wheel_noise: 0.2, pose_noise: 0.002, actuator_lag: 0.02, ..Default::default() };
+        DisturbanceParams { wheel_noise: 0.2, pose_noise: 0.002, actuator_lag: 0.02, ..Default::default() };
     let config = Config { disturbance, ..Default::default() };
     let a = run_map(&map, &settings(config.clone(), 1), |_| {});
     let b = run_map(&map, &settings(config.clone(), 1), |_| {});
@@ -35,21 +36,21 @@ fn noisy_runs_are_deterministic_per_seed_and_differ_across_seeds() {
 fn each_disturbance_acts_on_the_plant_or_the_measurement() {
     let straight = WheelSpeeds { right: 0.1, left: 0.1 };
     // Bias: the right wheel runs fast, a straight command turns left.
-    let mut bias = Disturbance::new(&DisturbanceConfig { wheel_bias: 0.1, ..Default::default() }, 0);
+    let mut bias = Disturbance::new(&DisturbanceParams { wheel_bias: 0.1, ..Default::default() }, 0);
     let biased = bias.actuate(straight, 0.01);
     assert!((biased.right - 0.11).abs() < 1e-12 && biased.left == 0.1);
     // Lag: after one step of 0.01 s with τ = 0.1 s the wheel has reached 1 − e^(−0.1) of it.
-    let mut lag = Disturbance::new(&DisturbanceConfig { actuator_lag: 0.1, ..Default::default() }, 0);
+    let mut lag = Disturbance::new(&DisturbanceParams { actuator_lag: 0.1, ..Default::default() }, 0);
     let lagged = lag.actuate(straight, 0.01);
     assert!((lagged.right - 0.1 * (1.0 - (-0.1f64).exp())).abs() < 1e-12);
     // Noise: zero mean, σ as a fraction of the command.
-    let mut noise = Disturbance::new(&DisturbanceConfig { wheel_noise: 0.1, ..Default::default() }, 3);
+    let mut noise = Disturbance::new(&DisturbanceParams { wheel_noise: 0.1, ..Default::default() }, 3);
     let samples: Vec<f64> = (0..20_000).map(|_| noise.actuate(straight, 0.01).right / 0.1 - 1.0).collect();
     let mean = samples.iter().sum::<f64>() / samples.len() as f64;
     let sd = (samples.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / samples.len() as f64).sqrt();
     assert!(mean.abs() < 0.003 && (sd - 0.1).abs() < 0.003, "mean {mean}, sd {sd}");
     // Pose noise: the measurement moves, the heading does not.
-    let mut seen = Disturbance::new(&DisturbanceConfig { pose_noise: 0.01, ..Default::default() }, 4);
+    let mut seen = Disturbance::new(&DisturbanceParams { pose_noise: 0.01, ..Default::default() }, 4);
     let p = seen.measure(Pose::new(1.0, 2.0, 0.5));
     assert!(p.x != 1.0 && p.y != 2.0 && p.heading == 0.5);
     // Wheel-base mismatch: the plant turns slower than commanded when its base is longer.

@@ -1,8 +1,8 @@
-use hybridnav::config::SlidingModeConfig;
-use hybridnav::limit_cycle::{Direction, LimitCycle, Reference};
 use hybridnav::math::{Pose, Vec2};
-use hybridnav::robot::{WheelSpeeds, integrate_kinematics};
-use hybridnav::sliding_mode::{TrackingError, error_rate, sliding_mode_law};
+use hybridnav::paper::limit_cycle::{Direction, LimitCycle, Reference};
+use hybridnav::paper::robot::{WheelSpeeds, integrate_kinematics};
+use hybridnav::paper::sliding_mode::{PAPER_KAPPA, SlidingModeParams};
+use hybridnav::paper::sliding_mode::{TrackingError, error_rate, sliding_mode_law};
 use proptest::prelude::*;
 
 /// Figures 11–12: Rc = 1, counter-clockwise, robot at (0.5, 0, π/4) with the initial error
@@ -20,7 +20,7 @@ fn figures_11_12_tracking_errors_converge_and_stay() {
     let (s, c) = pose.heading.sin_cos();
     let (xe0, ye0) = (-0.35, 0.35);
     let mut target = pose.position() + Vec2::new(c * xe0 - s * ye0, s * xe0 + c * ye0);
-    let gains = SlidingModeConfig::default();
+    let gains = SlidingModeParams::default();
     let wheel_base = 0.053;
     let dt = 0.01;
     let first = TrackingError::new(pose, target, lc.reference(target).heading);
@@ -42,7 +42,7 @@ fn figures_11_12_tracking_errors_converge_and_stay() {
             ),
             _ => {}
         }
-        let (v, w) = sliding_mode_law(e, &r, &gains, lc.surface_scale());
+        let (v, w) = sliding_mode_law(e, &r, &gains, PAPER_KAPPA);
         pose = integrate_kinematics(pose, WheelSpeeds::from_unicycle(v, w, wheel_base), wheel_base, dt);
         target = lc.advance(target, dt);
     }
@@ -64,7 +64,7 @@ proptest! {
     /// surface (ṡ1 = ṡ2 = 0), so V never increases along the closed loop (the paper's proof).
     #[test]
     fn lyapunov_v_is_non_increasing_on_the_surface((ye, vr, kappa) in on_surface_state()) {
-        let gains = SlidingModeConfig::default();
+        let gains = SlidingModeParams::default();
         let r = Reference { velocity: Vec2::new(vr, 0.0), speed: vr, heading: 0.0, turn_rate: 0.0, accel: 0.0 };
         let e = TrackingError { x_e: 0.0, y_e: ye, alpha_e: -(kappa * vr * ye).atan() };
         let (v, w) = sliding_mode_law(e, &r, &gains, kappa);
@@ -80,7 +80,7 @@ proptest! {
     /// so s2·ṡ2 ≤ 0 and the state is driven onto the surface.
     #[test]
     fn reaching_law_drives_s2_to_the_surface((ye, vr, kappa) in on_surface_state(), alpha_e in -1.5f64..1.5) {
-        let gains = SlidingModeConfig::default();
+        let gains = SlidingModeParams::default();
         let r = Reference { velocity: Vec2::new(vr, 0.0), speed: vr, heading: 0.0, turn_rate: 0.0, accel: 0.0 };
         let e = TrackingError { x_e: 0.0, y_e: ye, alpha_e };
         let (v, w) = sliding_mode_law(e, &r, &gains, kappa);

@@ -1,4 +1,4 @@
-use hybridnav::stress::{Shard, StressReport};
+use hybridnav::experiments::stress::{Shard, StressReport};
 use std::path::PathBuf;
 use std::process::{Command, Output};
 

@@ -3,14 +3,14 @@
 use super::{ConfigArg, Controller, DisturbanceArgs, Selection, emit, write_file};
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
-use hybridnav::action_selection::SelectionRule;
-use hybridnav::clutter::{ClutterSpec, Density, generate};
-use hybridnav::config::Tracker;
-use hybridnav::episode::RunSettings;
-use hybridnav::stress::shrink::write_failure;
-use hybridnav::stress::summary::BatchSettings;
-use hybridnav::stress::{Shard, StressReport, StressSpec, run_batch};
-use hybridnav::sweep::{SweepParam, run_sweep};
+use hybridnav::controller::Tracker;
+use hybridnav::experiments::stress::shrink::write_failure;
+use hybridnav::experiments::stress::summary::BatchSettings;
+use hybridnav::experiments::stress::{Shard, StressReport, StressSpec, run_batch};
+use hybridnav::experiments::sweep::{SweepParam, run_sweep};
+use hybridnav::paper::action_selection::SelectionRule;
+use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
+use hybridnav::sim::episode::RunSettings;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -186,6 +186,7 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         density: spec.clutter.density.label().to_owned(),
         selection: rule.label().to_owned(),
         controller: spec.settings.controller.label().to_owned(),
+        preset: args.set.config.preset_label().to_owned(),
         compare: args.compare,
     };
     let report = StressReport::new(batch, (shard != Shard::ALL).then_some(shard), episodes, compare_episodes, wall);
@@ -284,12 +285,112 @@ pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
     let report = pool.install(|| run_sweep(&spec, param, &args.levels, &trackers, &tick))?;
     bar.finish_and_clear();
     if let Some(path) = &args.plot {
-        write_file(path, hybridnav::plot::plot_sweep(&report)?.as_bytes())?;
+        write_file(path, hybridnav::output::plot::plot_sweep(&report)?.as_bytes())?;
     }
     if args.json {
         emit(&format!("{}\n", serde_json::to_string(&report)?))?;
     } else {
         emit(&report.to_text())?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+#[derive(Args)]
+pub(crate) struct AblateArgs {
+    /// Number of maps M (every row runs the same maps).
+    #[arg(long, default_value_t = 1000)]
+    maps: usize,
+    #[command(flatten)]
+    set: MapSetArgs,
+    /// Action-selection rule for every row (overrides the config).
+    #[arg(long, value_enum)]
+    selection: Option<Selection>,
+    /// Print one JSON object (the rows with their summaries) on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Print the table as Markdown (what the README shows).
+    #[arg(long)]
+    markdown: bool,
+    #[command(flatten)]
+    disturbance: DisturbanceArgs,
+}
+
+/// The `ablate --json` object.
+#[derive(serde::Serialize)]
+struct AblationOutput<'a> {
+    maps: usize,
+    seed: u64,
+    obstacles: usize,
+    density: &'static str,
+    selection: &'static str,
+    rows: &'a [hybridnav::experiments::ablation::AblationRow],
+}
+
+pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
+    use hybridnav::experiments::ablation::{ladder, run_ablation, to_markdown};
+    let mut config = args.disturbance.apply(args.set.config.load()?)?;
+    if args.maps == 0 {
+        bail!("--maps must be at least 1");
+    }
+    if let Some(rule) = args.selection {
+        config.selection.rule = rule.into();
+    }
+    let pool = args.set.pool()?;
+    let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
+    let rungs = ladder(&config);
+    let settings = RunSettings::new(config.clone(), None, hybridnav::ControllerKind::Hybrid);
+    let spec = StressSpec { maps: args.maps, seed: args.set.seed, clutter, settings, shard: Shard::ALL };
+    let maps = pool.install(|| spec.generate_all())?;
+    let bar = ProgressBar::new((maps.len() * rungs.len()) as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} episodes, {per_sec}, eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let tick = || bar.inc(1);
+    let rows = pool.install(|| run_ablation(&spec, &maps, &rungs, &tick));
+    bar.finish_and_clear();
+    if args.json {
+        let output = AblationOutput {
+            maps: args.maps,
+            seed: args.set.seed,
+            obstacles: args.set.obstacles,
+            density: spec.clutter.density.label(),
+            selection: config.selection.rule.label(),
+            rows: &rows,
+        };
+        emit(&format!("{}\n", serde_json::to_string(&output)?))?;
+    } else if args.markdown {
+        emit(&to_markdown(&rows))?;
+    } else {
+        let mut text = format!(
+            "ablation: {} {} maps, {} obstacles, seed {}, {}\n",
+            args.maps,
+            spec.clutter.density.label(),
+            args.set.obstacles,
+            args.set.seed,
+            config.selection.rule.label()
+        );
+        text.push_str(&format!(
+            "{:<36} {:>8} {:>6} {:>6} {:>6} {:>7} {:>9} {:>9} {:>10} {:>8}\n",
+            "row", "reached", "coll.", "stuck", "t/out", "margin", "path med", "path p95", "min clear", "step ns"
+        ));
+        for r in &rows {
+            let s = &r.summary;
+            text.push_str(&format!(
+                "{:<36} {:>7.1}% {:>6} {:>6} {:>6} {:>7} {:>9.4} {:>9.4} {:>10.4} {:>8.0}\n",
+                r.label,
+                100.0 * s.success_rate,
+                s.collisions,
+                s.stuck,
+                s.timeouts,
+                s.margin_runs,
+                s.path_length_m.median,
+                s.path_length_m.p95,
+                s.min_clearance_m.min,
+                s.controller_step_ns.median
+            ));
+        }
+        emit(&text)?;
     }
     Ok(ExitCode::SUCCESS)
 }

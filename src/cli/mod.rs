@@ -6,13 +6,13 @@ mod single;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use hybridnav::action_selection::SelectionRule;
-use hybridnav::{Config, ControllerKind, Map};
+use hybridnav::paper::action_selection::SelectionRule;
+use hybridnav::{Config, ControllerKind, Map, Preset};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Hybrid fuzzy-sliding mode navigation (Boujelben et al. 2016) on rapier2d, certified by parry2d.
-pub(crate) use batch::{GenArgs, MergeArgs, StressArgs, SweepArgs};
+pub(crate) use batch::{AblateArgs, GenArgs, MergeArgs, StressArgs, SweepArgs};
 pub(crate) use single::{CheckArgs, RunArgs, SurfaceArgs};
 
 #[derive(Parser)]
@@ -40,6 +40,17 @@ enum Command {
     Bench(BenchArgs),
     /// Sweep one disturbance over levels, per tracker, on the same maps.
     Sweep(SweepArgs),
+    /// What each extension buys: the paper preset, extensions added one at a time, the
+    /// default with each left out, and k2 = 1, all on the same maps.
+    Ablate(AblateArgs),
+    /// Print the effective configuration (the preset, overlaid with --config) as RON.
+    Config(ConfigCommandArgs),
+}
+
+#[derive(Args)]
+pub(crate) struct ConfigCommandArgs {
+    #[command(flatten)]
+    config: ConfigArg,
 }
 
 #[derive(Args)]
@@ -87,19 +98,46 @@ impl From<Controller> for ControllerKind {
     }
 }
 
+/// Preset on the command line.
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum PresetArg {
+    /// The paper as published: every extension off but those its scenes need.
+    Paper,
+    /// The paper plus all of hybridnav's extensions (the default).
+    Hybridnav,
+}
+
+impl From<PresetArg> for Preset {
+    fn from(p: PresetArg) -> Self {
+        match p {
+            PresetArg::Paper => Preset::Paper,
+            PresetArg::Hybridnav => Preset::Hybridnav,
+        }
+    }
+}
+
 #[derive(Args)]
 pub(crate) struct ConfigArg {
-    /// Configuration file (RON); defaults are SPEC's.
+    /// Configuration file (RON), read over the preset: what it leaves out is the preset's.
     #[arg(long, value_name = "CFG")]
     pub(crate) config: Option<PathBuf>,
+    /// Starting configuration: `paper` (as published) or `hybridnav` (the default).
+    #[arg(long, value_enum, default_value = "hybridnav")]
+    pub(crate) preset: PresetArg,
 }
 
 impl ConfigArg {
     pub(crate) fn load(&self) -> Result<Config> {
+        let base = Config::preset(self.preset.into());
         match &self.config {
-            Some(path) => Ok(Config::load(path)?),
-            None => Ok(Config::default()),
+            Some(path) => Ok(Config::load_over(path, &base)?),
+            None => Ok(base),
         }
+    }
+
+    /// The preset's name, for reports and replay lines.
+    pub(crate) fn preset_label(&self) -> &'static str {
+        Preset::from(self.preset).label()
     }
 }
 
@@ -112,7 +150,7 @@ pub(crate) enum TrackerArg {
     Pid,
 }
 
-impl From<TrackerArg> for hybridnav::config::Tracker {
+impl From<TrackerArg> for hybridnav::controller::Tracker {
     fn from(t: TrackerArg) -> Self {
         match t {
             TrackerArg::Smc => Self::Smc,
@@ -184,6 +222,12 @@ pub fn run() -> Result<ExitCode> {
         Command::Merge(args) => batch::merge_command(args),
         Command::Bench(args) => bench_command(args),
         Command::Sweep(args) => batch::sweep_command(args),
+        Command::Ablate(args) => batch::ablate_command(args),
+        Command::Config(args) => {
+            let text = args.config.load()?.to_ron_string().context("cannot write the config as RON")?;
+            emit(&format!("{text}\n"))?;
+            Ok(ExitCode::SUCCESS)
+        }
     }
 }
 
@@ -208,7 +252,7 @@ pub(crate) fn map_label(map: &Map, path: &Path) -> String {
 
 fn bench_command(args: BenchArgs) -> Result<ExitCode> {
     let config = args.config.load()?;
-    let b = hybridnav::bench::quick_bench(&config);
+    let b = hybridnav::experiments::bench::quick_bench(&config);
     if args.json {
         emit(&format!("{}\n", serde_json::to_string(&b)?))?;
     } else {

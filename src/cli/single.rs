@@ -4,8 +4,8 @@ use super::{ConfigArg, Controller, DisturbanceArgs, Selection, emit, map_label, 
 use anyhow::Result;
 use clap::Args;
 use hybridnav::Map;
-use hybridnav::episode::{RunSettings, StepRecord, run_map};
-use hybridnav::report::RunReport;
+use hybridnav::output::report::RunReport;
+use hybridnav::sim::episode::{RunSettings, StepRecord, run_map};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -77,13 +77,14 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
     let report = RunReport::new(&label, c.selection.rule.label(), settings.controller.label(), &result);
     if let Some(path) = &args.trace {
         let mut csv = Vec::new();
-        hybridnav::trace::write_trace(&mut csv, &records)?;
+        hybridnav::output::trace::write_trace(&mut csv, &records)?;
         write_file(path, &csv)?;
     }
     if let Some(path) = &args.plot {
         let title =
             format!("{label}: {} / {} — {}, {}", report.controller, report.selection, report.outcome, report.verdict);
-        let svg = hybridnav::plot::plot_run(&map, &records, c.robot.body_radius, c.selection.safety_margin, &title)?;
+        let svg =
+            hybridnav::output::plot::plot_run(&map, &records, c.robot.body_radius, c.selection.safety_margin, &title)?;
         write_file(path, svg.as_bytes())?;
     }
     if args.json {
@@ -91,8 +92,8 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
     } else {
         emit(&format!("{}\n", report.to_text()))?;
     }
-    let success = result.outcome == hybridnav::episode::Outcome::Reached
-        && result.verdict() != hybridnav::certificate::Verdict::Collision;
+    let success = result.outcome == hybridnav::sim::episode::Outcome::Reached
+        && result.verdict() != hybridnav::sim::certificate::Verdict::Collision;
     Ok(if success { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }
 
@@ -103,7 +104,7 @@ pub(crate) fn check_command(args: CheckArgs) -> Result<ExitCode> {
     let (rr, delta) = (config.robot.body_radius, config.selection.safety_margin);
     let centres: Vec<_> = map.obstacles.iter().map(|o| o.centre()).collect();
     let radii: Vec<f64> = map.obstacles.iter().map(|o| o.convergence_radius(rr, delta)).collect();
-    let clusters = hybridnav::clusters::overlap_components(&centres, &radii);
+    let clusters = hybridnav::controller::overlap_components(&centres, &radii);
     let mut sizes = std::collections::BTreeMap::<u32, usize>::new();
     for c in &clusters {
         *sizes.entry(*c).or_default() += 1;
@@ -122,17 +123,17 @@ pub(crate) fn check_command(args: CheckArgs) -> Result<ExitCode> {
 pub(crate) fn surface_command(args: SurfaceArgs) -> Result<ExitCode> {
     let config = args.config.load()?;
     let n = usize::from(args.resolution);
-    let attraction = hybridnav::attraction::AttractionController::new(&config);
+    let attraction = hybridnav::paper::attraction::AttractionController::new(&config.fuzzy, &config.robot);
     let f = &config.fuzzy;
-    let points = hybridnav::surface::control_surface(
+    let points = hybridnav::experiments::surface::control_surface(
         &attraction,
         (f.distance_centres[0], f.distance_centres[4]),
         (f.angle_centres[0], f.angle_centres[6]),
         n,
     );
-    let csv = hybridnav::surface::surface_csv(&points);
+    let csv = hybridnav::experiments::surface::surface_csv(&points);
     if let Some(path) = &args.plot {
-        let svg = hybridnav::plot::plot_surface(&points, n)?;
+        let svg = hybridnav::output::plot::plot_surface(&points, n)?;
         write_file(path, svg.as_bytes())?;
     }
     match &args.csv {

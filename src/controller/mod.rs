@@ -1,0 +1,236 @@
+//! The shipped hybrid controller (Figure 2): the paper's blocks composed with our extensions,
+//! each behind its switch. One allocation-free call a step.
+
+mod clusters;
+mod obstacle_set;
+mod pid_tracker;
+mod spatial_grid;
+
+pub use clusters::overlap_components;
+pub use obstacle_set::ObstacleSet;
+pub use pid_tracker::{PidParams, PidState, Tracker, TrackingParams, pid_law};
+pub use spatial_grid::SpatialGrid;
+
+use crate::config::Config;
+use crate::extensions::{ClusterLatch, Extensions, GateState, Progress};
+use crate::math::{Pose, Real, Vec2};
+use crate::paper::action_selection::SelectionRule;
+use crate::paper::attraction::{AttractionController, TargetInputs};
+use crate::paper::fuzzy::FuzzyParams;
+pub use crate::paper::hybrid::Mode;
+use crate::paper::limit_cycle::{Direction, LimitCycle, LimitCycleParams, choose_direction};
+use crate::paper::robot::WheelSpeeds;
+use crate::paper::sliding_mode::{SlidingModeParams, TrackingError, sliding_mode_law};
+use serde::{Deserialize, Serialize};
+
+/// Which controller drives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum ControllerKind {
+    /// Fuzzy attraction plus limit-cycle avoidance (the paper).
+    #[default]
+    Hybrid,
+    /// The attraction controller alone, blind to obstacles (the ablation).
+    Fuzzy,
+}
+
+impl ControllerKind {
+    /// `"hybrid"` or `"fuzzy"`.
+    pub fn label(self) -> &'static str {
+        match self {
+            ControllerKind::Hybrid => "hybrid",
+            ControllerKind::Fuzzy => "fuzzy",
+        }
+    }
+}
+
+/// What one control step commanded and why.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlOutput {
+    /// Saturated wheel commands.
+    pub wheels: WheelSpeeds,
+    /// The active behaviour.
+    pub mode: Mode,
+    /// The obstacle being avoided.
+    pub obstacle: Option<usize>,
+    /// The latched direction on its limit cycle.
+    pub direction: Option<Direction>,
+    /// Tracking error to the virtual target, eq. (13), during avoidance.
+    pub tracking: Option<TrackingError>,
+    /// The sliding surfaces (s1, s2) of eq. (18) during avoidance, with the κ in use.
+    pub surfaces: Option<(Real, Real)>,
+}
+
+/// The avoidance of one obstacle: its limit cycle with the latched direction and the virtual
+/// target moving on it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Avoidance {
+    /// Obstacle index.
+    pub obstacle: usize,
+    /// The limit cycle being tracked.
+    pub cycle: LimitCycle,
+    /// Virtual target pr (§4.2.2).
+    pub virtual_target: Vec2,
+    /// The PID baseline's integrals (unused by the sliding-mode law).
+    pub pid: PidState,
+    /// The alignment gate's memory.
+    pub gate: GateState,
+}
+
+/// The hybrid controller with its small state (active avoidance, latch, progress).
+#[derive(Debug, Clone)]
+pub struct HybridController {
+    attraction: AttractionController,
+    fuzzy: FuzzyParams,
+    kind: ControllerKind,
+    rule: SelectionRule,
+    gains: SlidingModeParams,
+    limit_cycle: LimitCycleParams,
+    tracking: TrackingParams,
+    extensions: Extensions,
+    wheel_base: Real,
+    wheel_speed_max: Real,
+    avoidance: Option<Avoidance>,
+    latch: ClusterLatch,
+    progress: Progress,
+}
+
+impl HybridController {
+    /// Builds the controller from a validated configuration.
+    pub fn new(config: &Config, kind: ControllerKind) -> Self {
+        Self {
+            attraction: AttractionController::new(&config.fuzzy, &config.robot),
+            fuzzy: config.fuzzy.clone(),
+            kind,
+            rule: config.selection.rule,
+            gains: config.sliding_mode.clone(),
+            limit_cycle: config.limit_cycle.clone(),
+            tracking: config.tracking.clone(),
+            extensions: config.extensions.clone(),
+            wheel_base: config.robot.wheel_base,
+            wheel_speed_max: config.robot.wheel_speed_max,
+            avoidance: None,
+            latch: ClusterLatch::default(),
+            progress: Progress::default(),
+        }
+    }
+
+    /// The attraction controller.
+    pub fn attraction(&self) -> &AttractionController {
+        &self.attraction
+    }
+
+    /// The active avoidance, if any.
+    pub fn avoidance(&self) -> Option<&Avoidance> {
+        self.avoidance.as_ref()
+    }
+
+    /// The cluster and direction latched by direction inheritance, if any.
+    pub fn latched(&self) -> Option<(u32, Direction)> {
+        self.latch.get()
+    }
+
+    /// Forgets the active avoidance (a new episode).
+    pub fn reset(&mut self) {
+        self.avoidance = None;
+        self.latch.clear();
+        self.progress = Progress::default();
+    }
+
+    /// The limit cycle around `obstacles[index]` with the direction of eq. (8)–(9).
+    pub fn limit_cycle_for(&self, obstacles: &ObstacleSet, index: usize, robot: Vec2, target: Vec2) -> LimitCycle {
+        let centre = obstacles.obstacles()[index].centre();
+        let radius = obstacles.convergence_radius(index);
+        LimitCycle::new(centre, radius, choose_direction(robot, centre, target), &self.limit_cycle)
+    }
+
+    /// Starts tracking `cycle` with the virtual target at `virtual_target`.
+    pub fn start_avoidance(&mut self, obstacle: usize, cycle: LimitCycle, virtual_target: Vec2) {
+        self.avoidance =
+            Some(Avoidance { obstacle, cycle, virtual_target, pid: PidState::default(), gate: GateState::default() });
+    }
+
+    /// One control step: robot at `pose`, heading for `target` among `obstacles`; `dt` is
+    /// the time until the next step (the virtual target advances by it).
+    pub fn step(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) -> ControlOutput {
+        if self.kind == ControllerKind::Fuzzy {
+            return self.behaviour_step(pose, target, dt);
+        }
+        let heading = Vec2::new(pose.heading.cos(), pose.heading.sin());
+        self.update_selection(pose.position(), heading, target, obstacles, dt);
+        let mut output = self.behaviour_step(pose, target, dt);
+        if let Some(filter) = obstacles.safety_filter() {
+            output.wheels = filter.apply(pose.position(), heading, output.wheels);
+        }
+        output
+    }
+
+    /// The active behaviour's command (attraction, or limit cycle + sliding mode), without
+    /// action selection or the safety filter: what one avoidance step costs.
+    pub fn behaviour_step(&mut self, pose: Pose, target: Vec2, dt: Real) -> ControlOutput {
+        let x = &self.extensions;
+        match self.avoidance.as_mut() {
+            None => {
+                let inputs = x.far_field_turning.apply(TargetInputs::new(pose, target), &self.fuzzy);
+                ControlOutput {
+                    wheels: self.attraction.command_for(inputs),
+                    mode: Mode::Attraction,
+                    obstacle: None,
+                    direction: None,
+                    tracking: None,
+                    surfaces: None,
+                }
+            }
+            Some(active) => {
+                let reference = active.cycle.reference(active.virtual_target);
+                let error = TrackingError::new(pose, active.virtual_target, reference.heading);
+                let (gate, reference) = x.alignment_gate.apply(&mut active.gate, error.alpha_e, reference, dt);
+                let kappa = x.dimensionless_surface.kappa(&active.cycle);
+                let (v, w) = match self.tracking.tracker {
+                    Tracker::Smc => sliding_mode_law(error, &reference, &self.gains, kappa),
+                    Tracker::Pid => pid_law(error, &reference, &self.tracking.pid, &mut active.pid, dt),
+                };
+                active.virtual_target = active.cycle.advance(active.virtual_target, dt * gate);
+                ControlOutput {
+                    wheels: WheelSpeeds::from_unicycle(v, w, self.wheel_base).saturate(self.wheel_speed_max),
+                    mode: Mode::Avoidance,
+                    obstacle: Some(active.obstacle),
+                    direction: Some(active.cycle.direction),
+                    tracking: Some(error),
+                    surfaces: Some(crate::paper::sliding_mode::surfaces(error, &reference, kappa)),
+                }
+            }
+        }
+    }
+
+    /// Action selection (§3.2): keep, switch or end the avoidance. A new avoidance takes the
+    /// direction of eq. (8)–(9), or the cluster's latched one (direction inheritance); no
+    /// progress for a while reverses it (reversal).
+    fn update_selection(&mut self, robot: Vec2, heading: Vec2, target: Vec2, obstacles: &ObstacleSet, dt: Real) {
+        let active = self.avoidance.map(|a| a.obstacle);
+        match obstacles.select(self.rule, robot, heading, target, active) {
+            None => {
+                self.avoidance = None;
+                self.latch.clear();
+                self.progress.reset(robot, target);
+            }
+            Some(chosen) if active == Some(chosen.index) => {
+                if self.progress.stalled(&self.extensions.reversal, robot, target, dt)
+                    && let Some(current) = self.avoidance
+                {
+                    let mut cycle = current.cycle;
+                    cycle.direction = cycle.direction.reversed();
+                    self.latch.remember(obstacles.cluster(chosen.index), cycle.direction);
+                    self.start_avoidance(chosen.index, cycle, robot);
+                }
+            }
+            Some(chosen) => {
+                let mut cycle = self.limit_cycle_for(obstacles, chosen.index, robot, target);
+                let cluster = obstacles.cluster(chosen.index);
+                cycle.direction = self.latch.direction(&self.extensions.inherit_direction, cluster, cycle.direction);
+                self.latch.remember(cluster, cycle.direction);
+                self.start_avoidance(chosen.index, cycle, robot);
+            }
+        }
+    }
+}

@@ -1,0 +1,201 @@
+//! The obstacles of one map, ready for action selection: convergence radii, clusters of
+//! overlapping convergence circles, a uniform grid, and the optional CBF speed limit.
+
+use super::SpatialGrid;
+use super::clusters::overlap_components;
+use crate::config::Config;
+use crate::extensions::{SafetyFilter, Urgency, urgent_depth};
+use crate::math::{Real, Vec2};
+use crate::paper::action_selection::{Annoyance, SelectionRule, annoyance, nearest_annoying};
+use crate::scenario::{Map, Obstacle};
+
+/// See the module doc. Queries allocate nothing and cost what the robot's neighbourhood
+/// holds, not what the map holds.
+#[derive(Debug, Clone)]
+pub struct ObstacleSet {
+    obstacles: Vec<Obstacle>,
+    convergence_radii: Vec<Real>,
+    clusters: Vec<u32>,
+    detection_margin: Real,
+    keep_active: bool,
+    urgency: Option<Urgency>,
+    grid: SpatialGrid,
+    safety: Option<SafetyFilter>,
+}
+
+impl ObstacleSet {
+    /// The set the controller uses for `map` under `config`: Rc = Rr + Ro + δ (shrunk where the
+    /// target lies inside when `rc_shrink` is on), the clusters, the grid, the selection
+    /// extensions' switches, and the CBF speed limit when `safety_filter` is on.
+    pub fn for_map(map: &Map, config: &Config) -> Self {
+        let rr = config.robot.body_radius;
+        let x = &config.extensions;
+        let delta = config.selection.safety_margin;
+        let target = map.target.to_vec();
+        let convergence_radii: Vec<Real> =
+            map.obstacles.iter().map(|o| x.rc_shrink.convergence_radius(o, rr, delta, target)).collect();
+        let detection_margin = x.detection_margin.value();
+        let reach = convergence_radii.iter().fold(0.0, |m: Real, &r| m.max(r)) + detection_margin;
+        let centres: Vec<Vec2> = map.obstacles.iter().map(Obstacle::centre).collect();
+        let safety = x.safety_filter.enabled.then(|| {
+            let f = &x.safety_filter;
+            let (wheel_base, top_speed) = (config.robot.wheel_base, config.robot.wheel_speed_max);
+            SafetyFilter::new(&map.obstacles, rr, f.floor, f.rate, wheel_base, top_speed)
+        });
+        Self {
+            grid: SpatialGrid::new(&centres, 2.0 * reach),
+            clusters: overlap_components(&centres, &convergence_radii),
+            obstacles: map.obstacles.clone(),
+            convergence_radii,
+            detection_margin,
+            keep_active: x.keep_active.enabled,
+            urgency: x.urgency.enabled.then(|| x.urgency.clone()),
+            safety,
+        }
+    }
+
+    /// The CBF speed limit, when enabled.
+    pub fn safety_filter(&self) -> Option<&SafetyFilter> {
+        self.safety.as_ref()
+    }
+
+    /// The obstacles.
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// Rc of obstacle `index` (after the target-inside shrink, when on).
+    pub fn convergence_radius(&self, index: usize) -> Real {
+        self.convergence_radii[index]
+    }
+
+    /// The cluster of obstacle `index`: obstacles whose convergence circles overlap, directly or
+    /// through others, share one.
+    pub fn cluster(&self, index: usize) -> u32 {
+        self.clusters[index]
+    }
+
+    /// Number of obstacles.
+    pub fn len(&self) -> usize {
+        self.obstacles.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.obstacles.is_empty()
+    }
+
+    /// Whether obstacle `index` is annoying for the robot at `robot` heading for `target`.
+    #[inline]
+    pub fn is_annoying(&self, rule: SelectionRule, robot: Vec2, target: Vec2, index: usize) -> bool {
+        let centre = self.obstacles[index].centre();
+        annoyance(rule, robot, target, centre, self.convergence_radii[index], self.detection_margin).is_some()
+    }
+
+    /// Action selection (§3.2) for the robot at `robot`, facing `heading` (unit vector),
+    /// bound for `target`, currently avoiding `active`.
+    ///
+    /// # Behavior
+    /// - Paper (both extensions below off): the annoying obstacle (by `rule`) whose projection
+    ///   on (l) is nearest the robot, re-chosen every step; `None` when none is annoying.
+    /// - `keep_active`: the active obstacle is kept while it is annoying (with `urgency`, also
+    ///   while it is urgent), unless another obstacle is urgent and `hysteresis` deeper.
+    /// - `urgency`: otherwise the deepest urgent obstacle (the robot inside its circle and
+    ///   moving towards it) comes before the rule's choice.
+    pub fn select(
+        &self,
+        rule: SelectionRule,
+        robot: Vec2,
+        heading: Vec2,
+        target: Vec2,
+        active: Option<usize>,
+    ) -> Option<Annoyance> {
+        let urgent = self.urgency.as_ref().and_then(|_| self.deepest_urgent(robot, heading));
+        if self.keep_active
+            && let Some(a) = active
+        {
+            let centre = self.obstacles[a].centre();
+            let rc = self.convergence_radii[a];
+            let active_urgent = self.urgency.is_some() && urgent_depth(robot, heading, centre, rc).is_some();
+            if self.is_annoying(rule, robot, target, a) || active_urgent {
+                let depth = crate::extensions::depth(robot, centre, rc).min(0.0);
+                let hysteresis = self.urgency.as_ref().map_or(0.0, |u| u.hysteresis);
+                return Some(match urgent {
+                    Some((u, d)) if u != a && d < depth - hysteresis => self.annoyance_of(u, robot),
+                    _ => self.annoyance_of(a, robot),
+                });
+            }
+        }
+        urgent.map(|(u, _)| self.annoyance_of(u, robot)).or_else(|| self.select_by_rule(rule, robot, target))
+    }
+
+    fn annoyance_of(&self, index: usize, robot: Vec2) -> Annoyance {
+        Annoyance { index, along: 0.0, distance: (self.obstacles[index].centre() - robot).norm() }
+    }
+
+    /// The obstacle whose convergence circle the robot is deepest inside while moving towards
+    /// its centre, with that depth.
+    fn deepest_urgent(&self, robot: Vec2, heading: Vec2) -> Option<(usize, Real)> {
+        let mut best: Option<(usize, Real)> = None;
+        self.grid.for_each_near(robot, |i| {
+            let centre = self.obstacles[i].centre();
+            if let Some(depth) = urgent_depth(robot, heading, centre, self.convergence_radii[i])
+                && best.is_none_or(|(_, d)| depth < d)
+            {
+                best = Some((i, depth));
+            }
+        });
+        best
+    }
+
+    fn consider(&self, rule: SelectionRule, robot: Vec2, target: Vec2, i: usize, best: &mut Option<Annoyance>) {
+        let centre = self.obstacles[i].centre();
+        if let Some((along, distance)) =
+            annoyance(rule, robot, target, centre, self.convergence_radii[i], self.detection_margin)
+            && best.is_none_or(|b| along < b.along || (along == b.along && i < b.index))
+        {
+            *best = Some(Annoyance { index: i, along, distance });
+        }
+    }
+
+    /// `Proposed`: walk (l) from the robot in steps of one grid cell, testing the obstacles around
+    /// each sample, and stop three cells past the best projection found.
+    fn nearest_on_segment(&self, robot: Vec2, target: Vec2) -> Option<Annoyance> {
+        let seg = target - robot;
+        let length = seg.norm();
+        let h = self.grid.cell();
+        let samples = (length / h).ceil() as usize + 1;
+        let mut best: Option<Annoyance> = None;
+        for k in 0..=samples {
+            let s = (k as Real * h).min(length);
+            if best.is_some_and(|b| s > b.along * length + 3.0 * h) {
+                break;
+            }
+            let p = if length > 0.0 { robot + seg * (s / length) } else { robot };
+            self.grid.for_each_near(p, |i| self.consider(SelectionRule::Proposed, robot, target, i, &mut best));
+        }
+        best
+    }
+
+    /// `Standard`: only obstacles within Rc + ξ of the robot can be annoying.
+    fn nearest_around_robot(&self, robot: Vec2, target: Vec2) -> Option<Annoyance> {
+        let mut best = None;
+        self.grid.for_each_near(robot, |i| self.consider(SelectionRule::Standard, robot, target, i, &mut best));
+        best
+    }
+
+    /// The paper's choice by its literal scan over every obstacle
+    /// ([`nearest_annoying`]): the reference for the grid walk.
+    pub fn select_by_scan(&self, rule: SelectionRule, robot: Vec2, target: Vec2) -> Option<Annoyance> {
+        let discs = self.obstacles.iter().zip(&self.convergence_radii).map(|(o, &rc)| (o.centre(), rc));
+        nearest_annoying(rule, robot, target, discs, self.detection_margin)
+    }
+
+    /// The paper's choice through the grid (what [`ObstacleSet::select`] falls back to).
+    pub fn select_by_rule(&self, rule: SelectionRule, robot: Vec2, target: Vec2) -> Option<Annoyance> {
+        match rule {
+            SelectionRule::Proposed => self.nearest_on_segment(robot, target),
+            SelectionRule::Standard => self.nearest_around_robot(robot, target),
+        }
+    }
+}

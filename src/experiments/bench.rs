@@ -1,0 +1,280 @@
+//! Benchmark scenes and the quick self-timing of `hybridnav bench`. The criterion benches in
+//! `benches/` use the same scenes; every input is built from a seed, outside the timed code.
+
+use crate::config::Config;
+use crate::controller::ObstacleSet;
+use crate::controller::{ControllerKind, HybridController};
+use crate::math::glam_boundary::to_glam;
+use crate::math::{Pose, Real, Vec2};
+use crate::paper::action_selection::SelectionRule;
+use crate::paper::attraction::AttractionController;
+use crate::paper::limit_cycle::{Direction, LimitCycle};
+use crate::paper::robot::WheelSpeeds;
+use crate::scenario::Obstacle;
+use crate::scenario::map::{Map, Point};
+use crate::sim::certificate::Certificate;
+use crate::sim::episode::{RunSettings, run_map};
+use crate::sim::plant::{Plant, RapierPlant};
+use rand_chacha::ChaCha8Rng;
+use rand_core::{Rng, SeedableRng};
+use serde::Serialize;
+use std::hint::black_box;
+use std::time::Instant;
+
+fn unit(rng: &mut ChaCha8Rng) -> Real {
+    (rng.next_u64() >> 11) as Real * (1.0 / (1u64 << 53) as Real)
+}
+
+/// `n` obstacles (radius 0.01–0.04 m, bodies apart) at the density of the stress maps, 20
+/// per m²: the square's side grows as √(n/20). Start and target at opposite corners.
+pub fn scene(n: usize, seed: u64) -> Map {
+    scene_with_corridor(n, seed, None)
+}
+
+/// [`scene`] with no obstacle within `half_width` of the start–target diagonal and the robot
+/// facing along it: a ball moving straight there never touches anything (the plant benches).
+pub fn open_line_scene(n: usize, seed: u64, half_width: Real) -> Map {
+    let mut map = scene_with_corridor(n, seed, Some(half_width));
+    map.start.heading = std::f64::consts::FRAC_PI_4;
+    map
+}
+
+fn scene_with_corridor(n: usize, seed: u64, corridor: Option<Real>) -> Map {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let side = (n as Real / 20.0).sqrt().max(0.5);
+    let start = Pose::new(0.03 * side, 0.03 * side, 0.7);
+    let target = Point { x: 0.97 * side, y: 0.97 * side };
+    let mut obstacles: Vec<Obstacle> = Vec::with_capacity(n);
+    let grid_side = side / (n as Real).sqrt().ceil().max(1.0);
+    // NOTE: jittered grid placement keeps bodies apart without rejection sampling at 10⁵.
+    let per_row = (side / grid_side).round() as usize;
+    'rows: for i in 0..per_row + 1 {
+        for j in 0..per_row + 1 {
+            if obstacles.len() == n {
+                break 'rows;
+            }
+            let radius = (0.01 + 0.03 * unit(&mut rng)).min(0.3 * grid_side);
+            let slack = (grid_side - 2.0 * radius).max(0.0);
+            let x = i as Real * grid_side + radius + slack * unit(&mut rng);
+            let y = j as Real * grid_side + radius + slack * unit(&mut rng);
+            let o = Obstacle::new(x, y, radius);
+            let clear = |p: Vec2| (p - o.centre()).norm() > o.radius + 0.1;
+            let off_line = corridor.is_none_or(|w| ((o.y - o.x).abs() / std::f64::consts::SQRT_2) > w + o.radius);
+            if clear(start.position()) && clear(target.to_vec()) && off_line {
+                obstacles.push(o);
+            }
+        }
+    }
+    Map { name: Some(format!("bench-{n}")), start, target, obstacles }
+}
+
+/// `count` inputs (d, φ) uniform over the fuzzy domains [0, 0.7] × [−π/2, π/2].
+pub fn fuzzy_inputs(count: usize, seed: u64) -> Vec<(Real, Real)> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..count).map(|_| (0.7 * unit(&mut rng), std::f64::consts::PI * (unit(&mut rng) - 0.5))).collect()
+}
+
+/// `count` robot positions spread over the scene, each with a heading.
+pub fn probe_poses(map: &Map, count: usize, seed: u64) -> Vec<Pose> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let side = map.target.x / 0.97;
+    (0..count)
+        .map(|_| Pose::new(side * unit(&mut rng), side * unit(&mut rng), std::f64::consts::TAU * unit(&mut rng)))
+        .collect()
+}
+
+/// The poses of a real run of `map` (every control step), for replaying the controller.
+pub fn recorded_poses(map: &Map, config: &Config) -> Vec<Pose> {
+    let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
+    let mut poses = Vec::new();
+    let _ = run_map(map, &settings, |r| poses.push(r.pose));
+    poses
+}
+
+/// Median over `batches` of the mean time of one call of `f` \[ns\], `iters` calls a batch.
+pub fn time_ns(batches: usize, iters: usize, mut f: impl FnMut(usize)) -> Real {
+    let mut samples: Vec<Real> = (0..batches.max(1))
+        .map(|_| {
+            let t = Instant::now();
+            for i in 0..iters {
+                f(i);
+            }
+            t.elapsed().as_nanos() as Real / iters as Real
+        })
+        .collect();
+    samples.sort_by(Real::total_cmp);
+    samples[samples.len() / 2]
+}
+
+/// One avoidance step (eq. (10)–(21)) of the real controller — limit cycle, alignment gate,
+/// sliding mode, RK4 advance, as configured — on a limit cycle of Rc = 0.07 m, the robot near
+/// the circle.
+pub struct AvoidanceBench {
+    controller: HybridController,
+    cycle: LimitCycle,
+    poses: Vec<Pose>,
+    dt: Real,
+}
+
+impl AvoidanceBench {
+    /// Poses around the circle, from a seed; the control step is the configured time step.
+    pub fn new(config: &Config, seed: u64) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let radius = 0.07;
+        let cycle = LimitCycle::new(Vec2::zeros(), radius, Direction::Clockwise, &config.limit_cycle);
+        let poses = (0..1024)
+            .map(|_| {
+                let t = std::f64::consts::TAU * unit(&mut rng);
+                let r = radius * (0.9 + 0.2 * unit(&mut rng));
+                Pose::new(r * t.cos(), r * t.sin(), t - std::f64::consts::FRAC_PI_2 + 0.2 * (unit(&mut rng) - 0.5))
+            })
+            .collect();
+        let mut controller = HybridController::new(config, ControllerKind::Hybrid);
+        controller.start_avoidance(0, cycle, Vec2::new(radius, 0.0));
+        Self { controller, cycle, poses, dt: config.plant.time_step }
+    }
+
+    /// The controller's avoidance command for pose `i` (the virtual target advances a step).
+    #[inline]
+    pub fn step(&mut self, i: usize) -> WheelSpeeds {
+        if i.is_multiple_of(4096) {
+            self.controller.start_avoidance(0, self.cycle, Vec2::new(self.cycle.radius, 0.0));
+        }
+        let pose = self.poses[i % self.poses.len()];
+        self.controller.behaviour_step(pose, Vec2::new(1.0, 1.0), self.dt).wheels
+    }
+}
+
+/// A bare rapier world: the same obstacles as fixed balls and one dynamic ball moving at a
+/// set velocity, stepped with no wheel model, controller or certificate (the floor).
+pub struct BareWorld {
+    world: rapier2d_f64::prelude::PhysicsWorld,
+}
+
+impl BareWorld {
+    /// The world of `map`.
+    pub fn new(map: &Map, config: &Config) -> Self {
+        use rapier2d_f64::prelude::*;
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::ZERO;
+        world.integration_parameters.dt = config.plant.time_step;
+        world.integration_parameters.length_unit = config.plant.length_unit;
+        for o in &map.obstacles {
+            let _ = world.insert_collider(ColliderBuilder::ball(o.radius).translation(to_glam(o.centre())), None);
+        }
+        let body = RigidBodyBuilder::dynamic()
+            .translation(to_glam(map.start.position()))
+            .linvel(to_glam(crate::math::Vec2::new(0.05, 0.05)))
+            .can_sleep(false)
+            .ccd_enabled(config.plant.ccd)
+            .soft_ccd_prediction(config.plant.soft_ccd_distance);
+        let _ = world.insert(body, ColliderBuilder::ball(config.robot.body_radius).mass(config.plant.mass));
+        Self { world }
+    }
+
+    /// One physics step.
+    pub fn step(&mut self) {
+        self.world.step();
+    }
+}
+
+/// What `hybridnav bench --json` prints: medians on this machine.
+#[derive(Debug, Clone, Serialize)]
+pub struct QuickBench {
+    /// Fuzzy inference, eq. (5)–(6), 35 rules \[ns\].
+    pub fuzzy_step_ns: Real,
+    /// Whole attraction step: eq. (2)–(4), inference, saturation \[ns\].
+    pub attraction_step_ns: Real,
+    /// Avoidance step: limit cycle + sliding mode \[ns\].
+    pub avoidance_step_ns: Real,
+    /// Full hybrid step with 30 obstacles, replaying a real run \[ns\].
+    pub hybrid_step_ns: Real,
+    /// Action selection among 100 obstacles \[ns\].
+    pub selection_ns_100: Real,
+    /// Action selection among 100 000 obstacles \[ns\].
+    pub selection_ns_100000: Real,
+    /// Our plant step (wheel model + rapier) with 30 obstacles \[µs\].
+    pub physics_step_us: Real,
+    /// Bare rapier step of the same scene \[µs\].
+    pub bare_physics_step_us: Real,
+    /// Certificate step with 30 obstacles \[ns\].
+    pub certificate_step_ns: Real,
+    /// Closed-loop steps per second of a whole episode on one core (paper-fig15-like scene).
+    pub episode_steps_per_s: Real,
+}
+
+/// The quick self-timing (about 5 s).
+pub fn quick_bench(config: &Config) -> QuickBench {
+    let small = scene(30, 1);
+    let attraction = AttractionController::new(&config.fuzzy, &config.robot);
+    let probes = probe_poses(&small, 1024, 2);
+    let target = small.target.to_vec();
+    let inputs = fuzzy_inputs(1024, 6);
+    let inference = attraction.inference();
+    let fuzzy_step_ns = time_ns(15, 200_000, |i| {
+        let (d, phi) = inputs[i & 1023];
+        let _ = black_box(inference.evaluate(black_box(d), black_box(phi)));
+    });
+    let attraction_step_ns = time_ns(15, 200_000, |i| {
+        let _ = black_box(attraction.command(black_box(probes[i & 1023]), target));
+    });
+    let mut avoidance = AvoidanceBench::new(config, 3);
+    let avoidance_step_ns = time_ns(15, 200_000, |i| {
+        let _ = black_box(avoidance.step(black_box(i)));
+    });
+    let poses = recorded_poses(&small, config);
+    let set = ObstacleSet::for_map(&small, config);
+    let mut controller = HybridController::new(config, ControllerKind::Hybrid);
+    let hybrid_step_ns = time_ns(15, poses.len(), |i| {
+        if i == 0 {
+            controller.reset();
+        }
+        let _ = black_box(controller.step(black_box(poses[i]), target, &set, config.plant.time_step));
+    });
+    let selection = |n: usize| {
+        let map = scene(n, 4);
+        let set = ObstacleSet::for_map(&map, config);
+        let probes = probe_poses(&map, 1024, 5);
+        let target = map.target.to_vec();
+        time_ns(15, 20_000, |i| {
+            let p = probes[i & 1023];
+            let h = Vec2::new(p.heading.cos(), p.heading.sin());
+            let _ = black_box(set.select(SelectionRule::Proposed, black_box(p.position()), h, target, None));
+        })
+    };
+    let selection_ns_100 = selection(100);
+    let selection_ns_100000 = selection(100_000);
+    let line = open_line_scene(30, 1, 0.1);
+    let mut plant = RapierPlant::new(config, line.start, &line.obstacles);
+    let straight = WheelSpeeds { right: 0.0707, left: 0.0707 };
+    let physics_step_us = 1e-3 * time_ns(9, 2_000, |_| plant.step(straight));
+    // NOTE: the robot cruises along the free diagonal (and on past the scene): no contact, so
+    // both worlds step the same free ball.
+    let mut bare = BareWorld::new(&line, config);
+    let bare_physics_step_us = 1e-3 * time_ns(9, 2_000, |_| bare.step());
+    let path: Vec<Vec2> = poses.iter().map(Pose::position).collect();
+    let mut certificate =
+        Certificate::new(&small.obstacles, config.robot.body_radius, config.selection.safety_margin, path[0]);
+    let certificate_step_ns = time_ns(15, path.len(), |i| {
+        let _ = black_box(certificate.observe(i as Real * config.plant.time_step, path[i]));
+    });
+    let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
+    let t = Instant::now();
+    let mut steps = 0;
+    for _ in 0..3 {
+        steps += run_map(&small, &settings, |_| {}).steps;
+    }
+    let episode_steps_per_s = steps as Real / t.elapsed().as_secs_f64();
+    QuickBench {
+        fuzzy_step_ns,
+        attraction_step_ns,
+        avoidance_step_ns,
+        hybrid_step_ns,
+        selection_ns_100,
+        selection_ns_100000,
+        physics_step_us,
+        bare_physics_step_us,
+        certificate_step_ns,
+        episode_steps_per_s,
+    }
+}

@@ -1,0 +1,8 @@
+//! Experiments over many episodes: stress batches with shards, disturbance sweeps, the
+//! ablation ladder, timing, and the control surface.
+
+pub mod ablation;
+pub mod bench;
+pub mod stress;
+pub mod surface;
+pub mod sweep;

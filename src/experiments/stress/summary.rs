@@ -1,0 +1,313 @@
+//! The stress summary: counts, distributions, the paired comparison, and `merge`.
+
+use super::{EpisodeRecord, Shard};
+use crate::sim::certificate::Verdict;
+use crate::sim::episode::Outcome;
+use serde::{Deserialize, Serialize};
+
+/// min, median, p95 and max of a sample (nearest rank; all 0 for an empty sample).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub struct Distribution {
+    /// Smallest value.
+    pub min: f64,
+    /// Median (nearest rank).
+    pub median: f64,
+    /// 95th percentile (nearest rank).
+    pub p95: f64,
+    /// Largest value.
+    pub max: f64,
+}
+
+impl Distribution {
+    /// The distribution of `values` (NaNs sort last).
+    pub fn of(mut values: Vec<f64>) -> Self {
+        if values.is_empty() {
+            return Self::default();
+        }
+        values.sort_by(f64::total_cmp);
+        let rank = |q: f64| values[((q * values.len() as f64).ceil() as usize).clamp(1, values.len()) - 1];
+        Self { min: values[0], median: rank(0.5), p95: rank(0.95), max: values[values.len() - 1] }
+    }
+}
+
+/// Counts and distributions over a set of episodes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Episodes.
+    pub maps: usize,
+    /// Reached the target without collision.
+    pub reached: usize,
+    /// Verdict `collision`.
+    pub collisions: usize,
+    /// Verdict `margin`.
+    pub margin_runs: usize,
+    /// Outcome `timeout`.
+    pub timeouts: usize,
+    /// Outcome `stuck`.
+    pub stuck: usize,
+    /// reached / maps.
+    pub success_rate: f64,
+    /// Path length \[m\], reached runs.
+    pub path_length_m: Distribution,
+    /// Simulated time \[s\], reached runs.
+    pub sim_time_s: Distribution,
+    /// Minimum clearance \[m\], all runs.
+    pub min_clearance_m: Distribution,
+    /// Largest tracking error during avoidance \[m\], all runs.
+    pub max_tracking_error_m: Distribution,
+    /// Mean tracking error during avoidance \[m\], runs that avoided something.
+    pub mean_tracking_error_m: Distribution,
+    /// Mean controller step \[ns\] per episode (wall clock).
+    pub controller_step_ns: Distribution,
+}
+
+impl Summary {
+    /// The summary of `episodes`.
+    pub fn of(episodes: &[EpisodeRecord]) -> Self {
+        let count = |f: &dyn Fn(&EpisodeRecord) -> bool| episodes.iter().filter(|e| f(e)).count();
+        let reached = count(&|e| !e.failed());
+        let ok: Vec<&EpisodeRecord> = episodes.iter().filter(|e| !e.failed()).collect();
+        Self {
+            maps: episodes.len(),
+            reached,
+            collisions: count(&|e| e.verdict == Verdict::Collision),
+            margin_runs: count(&|e| e.verdict == Verdict::Margin),
+            timeouts: count(&|e| e.outcome == Outcome::Timeout),
+            stuck: count(&|e| e.outcome == Outcome::Stuck),
+            success_rate: if episodes.is_empty() { 0.0 } else { reached as f64 / episodes.len() as f64 },
+            path_length_m: Distribution::of(ok.iter().map(|e| e.path_length_m).collect()),
+            sim_time_s: Distribution::of(ok.iter().map(|e| e.sim_time_s).collect()),
+            min_clearance_m: Distribution::of(episodes.iter().map(|e| e.min_clearance_m).collect()),
+            max_tracking_error_m: Distribution::of(episodes.iter().map(|e| e.max_tracking_error_m).collect()),
+            mean_tracking_error_m: Distribution::of(
+                episodes.iter().filter(|e| e.mean_tracking_error_m > 0.0).map(|e| e.mean_tracking_error_m).collect(),
+            ),
+            controller_step_ns: Distribution::of(episodes.iter().map(|e| e.controller_step_ns).collect()),
+        }
+    }
+}
+
+/// The paper's claim at scale: standard against proposed on the same maps.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Comparison {
+    /// Maps both rules reached.
+    pub paired_maps: usize,
+    /// Median of path(standard) / path(proposed) over the paired maps.
+    pub ratio_median: f64,
+    /// Mean of the same ratio.
+    pub ratio_mean: f64,
+    /// Share of the paired maps where proposed is shorter.
+    pub proposed_shorter_share: f64,
+    /// Success rate of proposed.
+    pub proposed_success_rate: f64,
+    /// Success rate of standard.
+    pub standard_success_rate: f64,
+    /// Collisions of standard (proposed's are in the main summary).
+    pub standard_collisions: usize,
+}
+
+impl Comparison {
+    /// Pairs the episodes by index.
+    pub fn of(proposed: &[EpisodeRecord], standard: &[EpisodeRecord]) -> Self {
+        let ratios: Vec<f64> = proposed
+            .iter()
+            .zip(standard)
+            .filter(|(p, s)| p.index == s.index && !p.failed() && !s.failed())
+            .map(|(p, s)| s.path_length_m / p.path_length_m)
+            .collect();
+        let n = ratios.len();
+        let rate = |e: &[EpisodeRecord]| Summary::of(e).success_rate;
+        Self {
+            paired_maps: n,
+            ratio_median: Distribution::of(ratios.clone()).median,
+            ratio_mean: if n == 0 { 0.0 } else { ratios.iter().sum::<f64>() / n as f64 },
+            proposed_shorter_share: if n == 0 {
+                0.0
+            } else {
+                ratios.iter().filter(|&&r| r > 1.0).count() as f64 / n as f64
+            },
+            proposed_success_rate: rate(proposed),
+            standard_success_rate: rate(standard),
+            standard_collisions: standard.iter().filter(|e| e.verdict == Verdict::Collision).count(),
+        }
+    }
+}
+
+/// What a batch was: enough to tell whether two shard reports belong together.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct BatchSettings {
+    /// Maps in the whole batch.
+    pub batch_maps: usize,
+    /// Base seed.
+    pub seed: u64,
+    /// Obstacles per map.
+    pub obstacles: usize,
+    /// `sparse|dense`.
+    pub density: String,
+    /// `proposed|standard` (proposed when comparing).
+    pub selection: String,
+    /// `hybrid|fuzzy`.
+    pub controller: String,
+    /// `paper|hybridnav`: the preset the config was read over.
+    pub preset: String,
+    /// Whether both rules ran.
+    pub compare: bool,
+}
+
+/// The `stress --json` object: settings, summary, optional comparison, wall clock, and the
+/// episodes themselves (so that shard reports merge exactly).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StressReport {
+    /// The batch.
+    #[serde(flatten)]
+    pub batch: BatchSettings,
+    /// The shard this report covers (`None` once merged or unsharded).
+    pub shard: Option<Shard>,
+    /// The summary.
+    #[serde(flatten)]
+    pub summary: Summary,
+    /// standard vs proposed, with `--compare`.
+    pub comparison: Option<Comparison>,
+    /// Episodes per second of wall time (not deterministic).
+    pub episodes_per_s: f64,
+    /// Wall time \[s\] (summed over shards when merged; not deterministic).
+    pub wall_time_s: f64,
+    /// Every episode, in index order.
+    pub episodes: Vec<EpisodeRecord>,
+    /// With `--compare`, the standard rule's episodes.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub compare_episodes: Vec<EpisodeRecord>,
+}
+
+/// Shard reports that do not add up to one batch.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum MergeError {
+    /// Nothing to merge.
+    #[error("no reports to merge")]
+    Empty,
+    /// Reports of different batches.
+    #[error(
+        "report {0} belongs to another batch (seed, maps, obstacles, density, selection, controller, preset or compare differ)"
+    )]
+    Mismatch(usize),
+    /// A map index in two reports.
+    #[error("map {0} appears in more than one report")]
+    Duplicate(usize),
+    /// Some maps missing.
+    #[error("the reports hold {got} of the batch's {want} maps: a shard is missing")]
+    Incomplete {
+        /// Maps present.
+        got: usize,
+        /// Maps in the batch.
+        want: usize,
+    },
+}
+
+impl StressReport {
+    /// Builds the report from the episodes (sorted by index here).
+    pub fn new(
+        batch: BatchSettings,
+        shard: Option<Shard>,
+        mut episodes: Vec<EpisodeRecord>,
+        mut compare_episodes: Vec<EpisodeRecord>,
+        wall_time_s: f64,
+    ) -> Self {
+        episodes.sort_by_key(|e| e.index);
+        compare_episodes.sort_by_key(|e| e.index);
+        let comparison = batch.compare.then(|| Comparison::of(&episodes, &compare_episodes));
+        let runs = episodes.len() + compare_episodes.len();
+        Self {
+            summary: Summary::of(&episodes),
+            batch,
+            shard,
+            comparison,
+            episodes_per_s: if wall_time_s > 0.0 { runs as f64 / wall_time_s } else { 0.0 },
+            wall_time_s,
+            episodes,
+            compare_episodes,
+        }
+    }
+
+    /// Combines shard reports into the report of the unsharded batch.
+    pub fn merge(reports: Vec<StressReport>) -> Result<Self, MergeError> {
+        let first = reports.first().ok_or(MergeError::Empty)?.batch.clone();
+        let mut episodes = Vec::new();
+        let mut compare_episodes = Vec::new();
+        let mut wall = 0.0;
+        for (k, r) in reports.into_iter().enumerate() {
+            if r.batch != first {
+                return Err(MergeError::Mismatch(k));
+            }
+            wall += r.wall_time_s;
+            episodes.extend(r.episodes);
+            compare_episodes.extend(r.compare_episodes);
+        }
+        episodes.sort_by_key(|e| e.index);
+        if let Some(w) = episodes.windows(2).find(|w| w[0].index == w[1].index) {
+            return Err(MergeError::Duplicate(w[0].index));
+        }
+        if episodes.len() != first.batch_maps {
+            return Err(MergeError::Incomplete { got: episodes.len(), want: first.batch_maps });
+        }
+        Ok(Self::new(first, None, episodes, compare_episodes, wall))
+    }
+
+    /// The report with every wall-clock figure zeroed: what must be identical run after run
+    /// and for any thread count.
+    pub fn deterministic_view(&self) -> Self {
+        let mut r = self.clone();
+        r.episodes_per_s = 0.0;
+        r.wall_time_s = 0.0;
+        r.summary.controller_step_ns = Distribution::default();
+        for e in r.episodes.iter_mut().chain(r.compare_episodes.iter_mut()) {
+            e.controller_step_ns = 0.0;
+        }
+        r
+    }
+
+    /// A human summary.
+    pub fn to_text(&self) -> String {
+        let s = &self.summary;
+        let b = &self.batch;
+        let d = |x: &Distribution, unit: &str, k: f64, prec: usize| {
+            format!("median {:.p$} {unit}, p95 {:.p$}, max {:.p$}", x.median * k, x.p95 * k, x.max * k, p = prec)
+        };
+        let mut text = format!(
+            "{} {} maps, {} obstacles, {} / {} / {}{}\n  reached {} ({:.1} %), collisions {}, margin runs {}, timeouts {}, stuck {}\n  path length: {}\n  sim time:    {}\n  min clearance: min {:.4} m, median {:.4}, p95 {:.4}\n  controller step: {}\n  {:.1} episodes/s ({:.2} s wall)",
+            s.maps,
+            b.density,
+            b.obstacles,
+            b.preset,
+            b.controller,
+            b.selection,
+            self.shard.map_or(String::new(), |sh| format!(", shard {sh}")),
+            s.reached,
+            100.0 * s.success_rate,
+            s.collisions,
+            s.margin_runs,
+            s.timeouts,
+            s.stuck,
+            d(&s.path_length_m, "m", 1.0, 4),
+            d(&s.sim_time_s, "s", 1.0, 2),
+            s.min_clearance_m.min,
+            s.min_clearance_m.median,
+            s.min_clearance_m.p95,
+            d(&s.controller_step_ns, "ns", 1.0, 0),
+            self.episodes_per_s,
+            self.wall_time_s,
+        );
+        if let Some(c) = &self.comparison {
+            text.push_str(&format!(
+                "\n  compare: standard/proposed path ratio median {:.4}, mean {:.4}, proposed shorter on {:.1} % of {} paired maps\n           success proposed {:.1} %, standard {:.1} % ({} collisions)",
+                c.ratio_median,
+                c.ratio_mean,
+                100.0 * c.proposed_shorter_share,
+                c.paired_maps,
+                100.0 * c.proposed_success_rate,
+                100.0 * c.standard_success_rate,
+                c.standard_collisions
+            ));
+        }
+        text
+    }
+}

@@ -1,0 +1,80 @@
+//! Reversal on no progress: after `after` seconds of avoidance without `min_progress` of
+//! progress towards the target, the direction on the limit cycle is reversed.
+//!
+//! NOTE: SPEC §3's endless orbiting. A dead end between circles (a notch of a cluster) would
+//! otherwise hold the robot on the same arc until the run ends `stuck`. The reversed direction
+//! is latched for the cluster (see `direction_inheritance`). Measured effect: see the ablation
+//! table in the README. Off: `extensions.reversal.enabled: false`.
+
+use crate::math::{ParamError, Real, Vec2, check_non_negative, check_positive};
+use serde::{Deserialize, Serialize};
+
+/// Switch, window and progress threshold.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Reversal {
+    /// On in the `hybridnav` preset, off in `paper`.
+    pub enabled: bool,
+    /// Avoidance time without progress before reversing \[s\] (default 12); shorter gives up
+    /// on an arc sooner.
+    pub after: Real,
+    /// Progress towards the target that counts \[m\] (default 0.01).
+    pub min_progress: Real,
+}
+
+impl Default for Reversal {
+    fn default() -> Self {
+        Self { enabled: true, after: 12.0, min_progress: 0.01 }
+    }
+}
+
+impl Reversal {
+    /// `after` > 0, `min_progress` ≥ 0, both finite.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_positive("extensions.reversal.after", self.after)?;
+        check_non_negative("extensions.reversal.min_progress", self.min_progress)
+    }
+}
+
+/// Progress towards the target during avoidance: the best distance and the time since it last
+/// improved by `min_progress`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    best: Real,
+    since: Real,
+}
+
+impl Default for Progress {
+    fn default() -> Self {
+        Self { best: Real::INFINITY, since: 0.0 }
+    }
+}
+
+impl Progress {
+    /// Restarts the count from the robot's distance now.
+    pub fn reset(&mut self, robot: Vec2, target: Vec2) {
+        self.best = (target - robot).norm();
+        self.since = 0.0;
+    }
+
+    /// Whether the robot has gained less than `min_progress` for `after` seconds (then the
+    /// count restarts). Always `false` when the extension is off.
+    pub fn stalled(&mut self, params: &Reversal, robot: Vec2, target: Vec2, dt: Real) -> bool {
+        if !params.enabled {
+            return false;
+        }
+        let d = (target - robot).norm();
+        if d < self.best - params.min_progress {
+            self.best = d;
+            self.since = 0.0;
+            return false;
+        }
+        self.since += dt;
+        if self.since >= params.after {
+            self.best = self.best.min(d);
+            self.since = 0.0;
+            return true;
+        }
+        false
+    }
+}

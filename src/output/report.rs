@@ -1,0 +1,107 @@
+//! What a run reports: the JSON object of `hybridnav run --json` and the human summary.
+
+use crate::sim::episode::EpisodeResult;
+use serde::Serialize;
+
+/// The `--json` object of one run (keys are part of the CLI contract).
+#[derive(Debug, Clone, Serialize)]
+pub struct RunReport<'a> {
+    /// Map name.
+    pub map: &'a str,
+    /// `reached|collision|timeout|stuck`.
+    pub outcome: &'static str,
+    /// `clear|margin|collision`.
+    pub verdict: &'static str,
+    /// `proposed|standard`.
+    pub selection: &'static str,
+    /// `hybrid|fuzzy`.
+    pub controller: &'static str,
+    /// Simulated time \[s\].
+    pub sim_time_s: f64,
+    /// Control steps.
+    pub steps: usize,
+    /// Path length \[m\].
+    pub path_length_m: f64,
+    /// Final distance to the target \[m\].
+    pub final_distance_m: f64,
+    /// Minimum clearance over continuous time \[m\].
+    pub min_clearance_m: f64,
+    /// When \[s\].
+    pub min_clearance_time_s: f64,
+    /// Steps whose motion came closer than δ.
+    pub margin_violation_steps: usize,
+    /// Avoidance activations.
+    pub avoidance_activations: usize,
+    /// Mode switches.
+    pub mode_switches: usize,
+    /// Largest wheel acceleration \[m/s²\].
+    pub max_wheel_accel: f64,
+    /// Largest tracking error during avoidance \[m\].
+    pub max_tracking_error_m: f64,
+    /// Mean controller step \[ns\] (wall clock).
+    pub controller_step_ns: f64,
+    /// First contact, if any.
+    pub contact: Option<crate::sim::certificate::Contact>,
+}
+
+impl<'a> RunReport<'a> {
+    /// The report of `result` on map `map`.
+    pub fn new(map: &'a str, selection: &'static str, controller: &'static str, result: &EpisodeResult) -> Self {
+        let c = &result.certificate;
+        Self {
+            map,
+            outcome: result.outcome.label(),
+            verdict: c.verdict.label(),
+            selection,
+            controller,
+            sim_time_s: result.sim_time_s,
+            steps: result.steps,
+            path_length_m: result.path_length_m,
+            final_distance_m: result.final_distance_m,
+            min_clearance_m: c.min_clearance,
+            min_clearance_time_s: c.min_clearance_time,
+            margin_violation_steps: c.margin_violation_steps,
+            avoidance_activations: result.avoidance_activations,
+            mode_switches: result.mode_switches,
+            max_wheel_accel: result.max_wheel_accel,
+            max_tracking_error_m: result.max_tracking_error_m,
+            controller_step_ns: result.controller_step_ns,
+            contact: c.contact,
+        }
+    }
+
+    /// One JSON object on one line.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).unwrap_or_else(|e| format!("{{\"error\":\"{e}\"}}"))
+    }
+
+    /// A short human summary.
+    pub fn to_text(&self) -> String {
+        let mut text = format!(
+            "{}: {} ({}), verdict {}\n  {} / {}: {:.2} s, {} steps, path {:.4} m, final distance {:.4} m\n  min clearance {:.4} m at {:.2} s, {} margin steps, {} avoidance activations, {} mode switches\n  controller step {:.0} ns",
+            self.map,
+            self.outcome,
+            if self.outcome == "reached" { "target reached" } else { "target not reached" },
+            self.verdict,
+            self.controller,
+            self.selection,
+            self.sim_time_s,
+            self.steps,
+            self.path_length_m,
+            self.final_distance_m,
+            self.min_clearance_m,
+            self.min_clearance_time_s,
+            self.margin_violation_steps,
+            self.avoidance_activations,
+            self.mode_switches,
+            self.controller_step_ns,
+        );
+        if let Some(c) = self.contact {
+            text.push_str(&format!(
+                "\n  contact with obstacle {} at {:.3} s, robot at ({:.4}, {:.4})",
+                c.obstacle, c.time, c.x, c.y
+            ));
+        }
+        text
+    }
+}

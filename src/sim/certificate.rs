@@ -1,0 +1,260 @@
+//! The clearance certificate (SPEC §6): parry2d distance queries through a BVH, extended
+//! over the continuous motion between steps.
+
+use crate::math::glam_boundary::to_glam;
+use crate::math::{Real, Vec2};
+use crate::scenario::Obstacle;
+use parry2d_f64::bounding_volume::Aabb;
+use parry2d_f64::math::{Pose as GlamPose, Vector as GlamVec2};
+use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
+use parry2d_f64::query::{self, PointQuery, ShapeCastOptions};
+use parry2d_f64::shape::Ball;
+use serde::Serialize;
+
+/// The certificate's verdict on a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Verdict {
+    /// Every clearance stayed ≥ δ.
+    Clear,
+    /// No contact, but some clearance fell below δ.
+    Margin,
+    /// Some clearance was ≤ 0 at some instant, or rapier reported a touching contact.
+    Collision,
+}
+
+impl Verdict {
+    /// `"clear"`, `"margin"` or `"collision"`.
+    pub fn label(self) -> &'static str {
+        match self {
+            Verdict::Clear => "clear",
+            Verdict::Margin => "margin",
+            Verdict::Collision => "collision",
+        }
+    }
+}
+
+/// The first contact of a run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Contact {
+    /// Time of first contact \[s\] (parry's time of impact within the step).
+    pub time: Real,
+    /// The obstacle touched.
+    pub obstacle: usize,
+    /// Robot centre at the contact \[m\].
+    pub x: Real,
+    /// Robot centre at the contact \[m\].
+    pub y: Real,
+}
+
+/// What the certificate found over a whole run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CertificateReport {
+    /// The verdict.
+    pub verdict: Verdict,
+    /// Minimum clearance over all obstacles and continuous time \[m\] (negative = overlap).
+    pub min_clearance: Real,
+    /// When it occurred \[s\].
+    pub min_clearance_time: Real,
+    /// Which obstacle (`None` for a map without obstacles).
+    pub min_clearance_obstacle: Option<usize>,
+    /// Steps whose interval came closer than δ to an obstacle.
+    pub margin_violation_steps: usize,
+    /// The first contact, if any.
+    pub contact: Option<Contact>,
+}
+
+/// The per-step certificate for one map: a parry BVH over the obstacles plus the running
+/// minimum. Allocation-free after [`Certificate::new`].
+pub struct Certificate {
+    obstacles: Vec<Obstacle>,
+    bvh: Bvh,
+    body_radius: Real,
+    safety_margin: Real,
+    max_obstacle_radius: Real,
+    prev: (Real, Vec2, Real),
+    report: CertificateReport,
+}
+
+/// The closest point of segment [p0, p1] to `c`, as the parameter s ∈ [0, 1].
+#[inline]
+fn closest_on_segment(p0: Vec2, p1: Vec2, c: Vec2) -> Real {
+    let d = p1 - p0;
+    let len2 = d.norm_squared();
+    if len2 == 0.0 { 0.0 } else { ((c - p0).dot(&d) / len2).clamp(0.0, 1.0) }
+}
+
+impl Certificate {
+    /// Builds the BVH over `obstacles` and starts the run at `start` (time 0).
+    pub fn new(obstacles: &[Obstacle], body_radius: Real, safety_margin: Real, start: Vec2) -> Self {
+        let aabbs: Vec<Aabb> = obstacles
+            .iter()
+            .map(|o| {
+                let r = GlamVec2::splat(o.radius);
+                Aabb::new(to_glam(o.centre()) - r, to_glam(o.centre()) + r)
+            })
+            .collect();
+        let mut certificate = Self {
+            obstacles: obstacles.to_vec(),
+            bvh: Bvh::from_leaves(BvhBuildStrategy::default(), &aabbs),
+            body_radius,
+            safety_margin,
+            max_obstacle_radius: obstacles.iter().map(|o| o.radius).fold(0.0, Real::max),
+            prev: (0.0, start, Real::INFINITY),
+            report: CertificateReport {
+                verdict: Verdict::Clear,
+                min_clearance: Real::INFINITY,
+                min_clearance_time: 0.0,
+                min_clearance_obstacle: None,
+                margin_violation_steps: 0,
+                contact: None,
+            },
+        };
+        let (c0, i0) = certificate.clearance_at(start);
+        certificate.prev.2 = c0;
+        certificate.record_min(c0, 0.0, i0);
+        certificate
+    }
+
+    /// Signed clearance of obstacle `index` for the robot centred at `p`: parry's distance,
+    /// or, when that is 0 (touching or overlapping), minus the penetration depth from
+    /// parry's contact query.
+    pub fn clearance_to(&self, p: Vec2, index: usize) -> Real {
+        let o = &self.obstacles[index];
+        let robot = Ball::new(self.body_radius);
+        let obstacle = Ball::new(o.radius);
+        let pos1 = GlamPose::from_translation(to_glam(p));
+        let pos2 = GlamPose::from_translation(to_glam(o.centre()));
+        let separation = query::distance(&pos1, &robot, &pos2, &obstacle).map_or(Real::NAN, |d| d.distance);
+        if separation > 0.0 {
+            return separation;
+        }
+        match query::contact(&pos1, &robot, &pos2, &obstacle, 0.0) {
+            Ok(Some(contact)) => contact.dist.min(0.0),
+            _ => 0.0,
+        }
+    }
+
+    /// The smallest clearance at `p` and its obstacle, by best-first search of the BVH.
+    pub fn clearance_at(&self, p: Vec2) -> (Real, Option<usize>) {
+        let point = to_glam(p);
+        let rr = self.body_radius;
+        let deepest = rr + self.max_obstacle_radius;
+        let best = self.bvh.find_best(
+            Real::INFINITY,
+            |node, _| {
+                let d = node.aabb().distance_to_local_point(point, true);
+                if d > 0.0 { d - rr } else { -deepest }
+            },
+            |leaf, _| Some(self.clearance_to(p, leaf as usize)),
+        );
+        match best {
+            Some((leaf, c)) => (c, Some(leaf as usize)),
+            None => (Real::INFINITY, None),
+        }
+    }
+
+    fn record_min(&mut self, clearance: Real, time: Real, obstacle: Option<usize>) {
+        if clearance < self.report.min_clearance {
+            self.report.min_clearance = clearance;
+            self.report.min_clearance_time = time;
+            self.report.min_clearance_obstacle = obstacle;
+        }
+    }
+
+    /// Certifies the straight motion of the robot centre from the previous position to `p1`
+    /// reached at `t1` (rapier integrates a step at constant velocity, and the clearance of
+    /// a ball does not depend on its rotation). Returns the exact minimum clearance over the
+    /// interval when it could be below δ or below the run's minimum, else a lower bound.
+    ///
+    /// # Behavior
+    /// Clearance is 1-Lipschitz in the centre, so over a path of length s it stays above
+    /// (c0 + c1 − s)/2. Only when that bound falls below max(δ, running minimum) are the
+    /// obstacles near the swept segment (from the BVH) measured exactly; a minimum ≤ 0 is
+    /// confirmed and timed by parry's shape cast.
+    pub fn observe(&mut self, t1: Real, p1: Vec2) -> Real {
+        let (t0, p0, c0) = self.prev;
+        let (c1, i1) = self.clearance_at(p1);
+        self.prev = (t1, p1, c1);
+        let travel = (p1 - p0).norm();
+        let bound = 0.5 * (c0 + c1 - travel);
+        let threshold = self.safety_margin.max(self.report.min_clearance);
+        if bound >= threshold {
+            self.record_min(c1, t1, i1);
+            return bound.min(c1);
+        }
+        let (mut lowest, mut lowest_s, mut lowest_i) = (c1, 1.0, i1);
+        let reach = GlamVec2::splat(self.body_radius + threshold.max(0.0));
+        let lo = to_glam(p0).min(to_glam(p1)) - reach;
+        let hi = to_glam(p0).max(to_glam(p1)) + reach;
+        let swept = Aabb::new(lo, hi);
+        for leaf in self.bvh.intersect_aabb(&swept) {
+            let o = &self.obstacles[leaf as usize];
+            let s = closest_on_segment(p0, p1, o.centre());
+            let c = self.clearance_to(p0 + (p1 - p0) * s, leaf as usize);
+            if c < lowest {
+                (lowest, lowest_s, lowest_i) = (c, s, Some(leaf as usize));
+            }
+        }
+        let time = t0 + (t1 - t0) * lowest_s;
+        self.record_min(lowest, time, lowest_i);
+        if lowest < self.safety_margin {
+            self.report.margin_violation_steps += 1;
+            if self.report.verdict == Verdict::Clear {
+                self.report.verdict = Verdict::Margin;
+            }
+        }
+        if lowest <= 0.0
+            && let Some(index) = lowest_i
+        {
+            let contact_time = self.time_of_impact(p0, p1, t0, t1, index).unwrap_or(time);
+            let at = p0 + (p1 - p0) * ((contact_time - t0) / (t1 - t0).max(Real::MIN_POSITIVE));
+            self.mark_collision(contact_time, index, at);
+        }
+        lowest
+    }
+
+    /// parry's time of impact of the robot ball moving from p0 (t0) to p1 (t1) against
+    /// obstacle `index`.
+    fn time_of_impact(&self, p0: Vec2, p1: Vec2, t0: Real, t1: Real, index: usize) -> Option<Real> {
+        let o = &self.obstacles[index];
+        let dt = t1 - t0;
+        if dt <= 0.0 {
+            return None;
+        }
+        let hit = query::cast_shapes(
+            &GlamPose::from_translation(to_glam(p0)),
+            to_glam((p1 - p0) / dt),
+            &Ball::new(self.body_radius),
+            &GlamPose::from_translation(to_glam(o.centre())),
+            GlamVec2::ZERO,
+            &Ball::new(o.radius),
+            ShapeCastOptions::with_max_time_of_impact(dt),
+        )
+        .ok()??;
+        Some(t0 + hit.time_of_impact)
+    }
+
+    /// Records a contact that the plant itself reported (rapier's touching contact).
+    pub fn note_plant_contact(&mut self, time: Real, at: Vec2) {
+        let index = self.clearance_at(at).1.unwrap_or(0);
+        self.mark_collision(time, index, at);
+    }
+
+    fn mark_collision(&mut self, time: Real, obstacle: usize, at: Vec2) {
+        self.report.verdict = Verdict::Collision;
+        if self.report.contact.is_none() {
+            self.report.contact = Some(Contact { time, obstacle, x: at.x, y: at.y });
+        }
+    }
+
+    /// The report so far.
+    pub fn report(&self) -> &CertificateReport {
+        &self.report
+    }
+
+    /// The safety margin δ \[m\].
+    pub fn safety_margin(&self) -> Real {
+        self.safety_margin
+    }
+}

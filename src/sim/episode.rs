@@ -1,0 +1,285 @@
+//! The closed loop (Figure 2) and its outcome (SPEC §7). Outcomes are values, not errors.
+
+use crate::config::Config;
+use crate::controller::ObstacleSet;
+use crate::controller::{ControlOutput, ControllerKind, HybridController, Mode};
+use crate::math::{ParamError, check_finite, check_positive, check_range};
+use crate::math::{Pose, Real};
+use crate::paper::action_selection::SelectionRule;
+use crate::scenario::map::Map;
+use crate::sim::certificate::{Certificate, CertificateReport, Verdict};
+use crate::sim::disturbance::Disturbance;
+use crate::sim::plant::{KinematicPlant, Plant, RapierPlant};
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// Episode limits and outcome thresholds (SPEC §7).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EpisodeParams {
+    /// The target is reached when d ≤ this \[m\].
+    pub goal_tolerance: Real,
+    /// Simulated time limit \[s\].
+    pub time_limit: Real,
+    /// The run is stuck when the best distance improved by less than `stuck_progress` over
+    /// this window \[s\].
+    pub stuck_window: Real,
+    /// Progress required over `stuck_window` \[m\].
+    pub stuck_progress: Real,
+    /// End the run at the first collision (otherwise carry on to see what the contact does).
+    pub stop_on_collision: bool,
+}
+
+impl Default for EpisodeParams {
+    fn default() -> Self {
+        Self {
+            goal_tolerance: 0.005,
+            time_limit: 120.0,
+            stuck_window: 20.0,
+            stuck_progress: 0.01,
+            stop_on_collision: true,
+        }
+    }
+}
+
+impl EpisodeParams {
+    /// Tolerances and windows finite and > 0, at most 10⁵ s of sim time.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_positive("episode.goal_tolerance", self.goal_tolerance)?;
+        check_positive("episode.time_limit", self.time_limit)?;
+        check_positive("episode.stuck_window", self.stuck_window)?;
+        check_finite("episode.stuck_progress", self.stuck_progress)?;
+        check_range("episode.time_limit", self.time_limit, 0.0, 1e5)
+    }
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Outcome {
+    /// d ≤ goal tolerance.
+    Reached,
+    /// The certificate found a contact (and the run stopped there).
+    Collision,
+    /// The time limit passed.
+    Timeout,
+    /// The best distance improved by less than `stuck_progress` over `stuck_window`.
+    Stuck,
+}
+
+impl Outcome {
+    /// `"reached"`, `"collision"`, `"timeout"` or `"stuck"`.
+    pub fn label(self) -> &'static str {
+        match self {
+            Outcome::Reached => "reached",
+            Outcome::Collision => "collision",
+            Outcome::Timeout => "timeout",
+            Outcome::Stuck => "stuck",
+        }
+    }
+}
+
+/// One step of a run, as handed to an observer (e.g. a trace writer).
+#[derive(Debug, Clone, Copy)]
+pub struct StepRecord {
+    /// Time at the start of the step \[s\].
+    pub time: Real,
+    /// Pose the controller saw.
+    pub pose: Pose,
+    /// What the controller did.
+    pub control: ControlOutput,
+    /// Minimum clearance over the step's motion (exact where it could matter) \[m\].
+    pub clearance: Real,
+}
+
+/// Metrics of one episode (SPEC §7).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EpisodeResult {
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Simulated time \[s\].
+    pub sim_time_s: Real,
+    /// Control steps.
+    pub steps: usize,
+    /// Path length of the robot centre \[m\].
+    pub path_length_m: Real,
+    /// Final distance to the target \[m\].
+    pub final_distance_m: Real,
+    /// Final pose.
+    pub final_pose: Pose,
+    /// Avoidance activations (attraction → avoidance, or a new obstacle).
+    pub avoidance_activations: usize,
+    /// Changes of mode.
+    pub mode_switches: usize,
+    /// Largest |wheel acceleration| of the commands \[m/s²\].
+    pub max_wheel_accel: Real,
+    /// Largest tracking error ‖(xe, ye)‖ during avoidance \[m\].
+    pub max_tracking_error_m: Real,
+    /// Mean tracking error ‖(xe, ye)‖ over the avoidance steps \[m\] (0 without avoidance).
+    pub mean_tracking_error_m: Real,
+    /// Mean wall-clock time of one controller step \[ns\] (not deterministic).
+    pub controller_step_ns: Real,
+    /// The clearance certificate.
+    pub certificate: CertificateReport,
+}
+
+impl EpisodeResult {
+    /// The certificate's verdict.
+    pub fn verdict(&self) -> Verdict {
+        self.certificate.verdict
+    }
+}
+
+/// Which plant carries the robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PlantKind {
+    /// rapier2d dynamic body (SPEC §6).
+    #[default]
+    Rapier,
+    /// Exact kinematics of eq. (1), obstacles not physical.
+    Kinematic,
+}
+
+/// Everything one run needs besides the map: the config and the choices a CLI user makes.
+#[derive(Debug, Clone)]
+pub struct RunSettings {
+    /// The validated configuration.
+    pub config: Config,
+    /// Hybrid or fuzzy-only.
+    pub controller: ControllerKind,
+    /// Plant.
+    pub plant: PlantKind,
+    /// Seed of this run's disturbance noise.
+    pub noise_seed: u64,
+}
+
+impl RunSettings {
+    /// Settings from a config with the selection rule overridden when `rule` is given.
+    pub fn new(mut config: Config, rule: Option<SelectionRule>, controller: ControllerKind) -> Self {
+        if let Some(rule) = rule {
+            config.selection.rule = rule;
+        }
+        Self { config, controller, plant: PlantKind::Rapier, noise_seed: 0 }
+    }
+}
+
+/// Runs `map` to its end and returns the metrics; `observe` sees every step.
+pub fn run_map(map: &Map, settings: &RunSettings, observe: impl FnMut(&StepRecord)) -> EpisodeResult {
+    let c = &settings.config;
+    match settings.plant {
+        PlantKind::Rapier => {
+            let mut plant = RapierPlant::new(c, map.start, &map.obstacles);
+            run_loop(&mut plant, map, settings, observe)
+        }
+        PlantKind::Kinematic => {
+            let mut plant = KinematicPlant::new(map.start, c.plant_wheel_base(), c.plant.time_step);
+            run_loop(&mut plant, map, settings, observe)
+        }
+    }
+}
+
+/// The closed loop on any plant: select, control, step, certify, until an outcome.
+pub fn run_loop<P: Plant>(
+    plant: &mut P,
+    map: &Map,
+    settings: &RunSettings,
+    mut observe: impl FnMut(&StepRecord),
+) -> EpisodeResult {
+    let c = &settings.config;
+    let rr = c.robot.body_radius;
+    let target = map.target.to_vec();
+    let obstacles = ObstacleSet::for_map(map, c);
+    let mut controller = HybridController::new(c, settings.controller);
+    let mut certificate = Certificate::new(&map.obstacles, rr, c.selection.safety_margin, map.start.position());
+    let dt = plant.time_step();
+    let mut disturbance = Disturbance::new(&c.disturbance, settings.noise_seed);
+    let period = c.disturbance.control_period.map_or(1, |p| ((p / dt).round() as usize).max(1));
+    let max_steps = (c.episode.time_limit / dt).ceil() as usize;
+    let stuck_steps = ((c.episode.stuck_window / dt).round() as usize).max(1);
+
+    let mut pose = plant.pose();
+    let mut best = (pose.position() - target).norm();
+    let mut best_at_checkpoint = best;
+    let mut path_length = 0.0;
+    let (mut activations, mut switches) = (0, 0);
+    let mut last: Option<ControlOutput> = None;
+    let mut max_accel: Real = 0.0;
+    let mut max_tracking: Real = 0.0;
+    let (mut tracking_sum, mut tracking_steps) = (0.0, 0usize);
+    let mut controller_ns = 0u128;
+    let mut steps = 0;
+    let outcome = loop {
+        let distance = (pose.position() - target).norm();
+        best = best.min(distance);
+        if distance <= c.episode.goal_tolerance {
+            break Outcome::Reached;
+        }
+        if certificate.report().verdict == Verdict::Collision && c.episode.stop_on_collision {
+            break Outcome::Collision;
+        }
+        if steps >= max_steps {
+            break Outcome::Timeout;
+        }
+        if steps > 0 && steps % stuck_steps == 0 {
+            if best_at_checkpoint - best < c.episode.stuck_progress {
+                break Outcome::Stuck;
+            }
+            best_at_checkpoint = best;
+        }
+        let control = match last {
+            Some(held) if steps % period != 0 => held,
+            _ => {
+                let seen = disturbance.measure(pose);
+                let started = Instant::now();
+                let control = controller.step(seen, target, &obstacles, dt * period as Real);
+                controller_ns += started.elapsed().as_nanos();
+                control
+            }
+        };
+        if let Some(prev) = last {
+            if prev.mode != control.mode {
+                switches += 1;
+            }
+            let accel =
+                (control.wheels.right - prev.wheels.right).abs().max((control.wheels.left - prev.wheels.left).abs())
+                    / dt;
+            max_accel = max_accel.max(accel);
+        }
+        if control.mode == Mode::Avoidance && last.is_none_or(|p| p.obstacle != control.obstacle) {
+            activations += 1;
+        }
+        if let Some(e) = control.tracking {
+            max_tracking = max_tracking.max(e.distance());
+            tracking_sum += e.distance();
+            tracking_steps += 1;
+        }
+        plant.step(disturbance.actuate(control.wheels, dt));
+        steps += 1;
+        let time = steps as Real * dt;
+        let next = plant.pose();
+        path_length += (next.position() - pose.position()).norm();
+        let clearance = certificate.observe(time, next.position());
+        if plant.in_contact() {
+            certificate.note_plant_contact(time, next.position());
+        }
+        observe(&StepRecord { time: time - dt, pose, control, clearance });
+        last = Some(control);
+        pose = next;
+    };
+    let final_distance = (pose.position() - target).norm();
+    EpisodeResult {
+        outcome,
+        sim_time_s: steps as Real * dt,
+        steps,
+        path_length_m: path_length,
+        final_distance_m: final_distance,
+        final_pose: pose,
+        avoidance_activations: activations,
+        mode_switches: switches,
+        max_wheel_accel: max_accel,
+        max_tracking_error_m: max_tracking,
+        mean_tracking_error_m: if tracking_steps > 0 { tracking_sum / tracking_steps as Real } else { 0.0 },
+        controller_step_ns: if steps > 0 { controller_ns as Real * period as Real / steps as Real } else { 0.0 },
+        certificate: *certificate.report(),
+    }
+}

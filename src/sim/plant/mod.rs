@@ -1,0 +1,91 @@
+//! Plants the controller drives: the exact kinematics of eq. (1), or the rapier2d body.
+
+pub mod kinematic;
+pub mod rapier;
+
+pub use kinematic::KinematicPlant;
+pub use rapier::RapierPlant;
+
+use crate::math::{ParamError, Pose, Real, check_finite, check_positive, check_range};
+use crate::paper::robot::WheelSpeeds;
+use serde::{Deserialize, Serialize};
+
+/// The rapier2d plant's wheel model (SPEC §6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PlantParams {
+    /// Physics time step \[s\]; the controller runs every step.
+    pub time_step: Real,
+    /// Robot mass \[kg\] (Khepera II: about 80 g).
+    pub mass: Real,
+    /// Motor limit on forward acceleration \[m/s²\].
+    pub max_linear_accel: Real,
+    /// Motor limit on angular acceleration \[rad/s²\].
+    pub max_angular_accel: Real,
+    /// Tyre grip: bound on the lateral acceleration that cancels slip \[m/s²\].
+    pub max_lateral_accel: Real,
+    /// rapier's length unit \[m\]: its contact tolerances (allowed linear error 0.005 and
+    /// prediction distance 0.02 length units) scale with it.
+    pub length_unit: Real,
+    /// rapier's continuous collision detection for the robot. Off by default: at the 0.3 m/s
+    /// wheel limit a step moves 3 mm against bodies ≥ 9 cm across, and rapier's speculative
+    /// contacts already stop it (tested at the 1 m/s hardware limit); CCD costs ~0.6 µs a step.
+    pub ccd: bool,
+    /// rapier's soft-CCD prediction distance for the robot \[m\]: contacts are predicted this
+    /// far ahead, so that a step at the 1 m/s hardware limit (1 cm) cannot sink into an
+    /// obstacle before the solver sees it.
+    pub soft_ccd_distance: Real,
+    /// Motor command resolution \[m/s\]: wheel-speed corrections smaller than this are not
+    /// applied (Khepera II's own speed unit is 8 mm/s).
+    pub velocity_resolution: Real,
+}
+
+impl Default for PlantParams {
+    fn default() -> Self {
+        // NOTE: length_unit 0.01 m (a centimetre scene): rapier's default of 1 m would allow
+        // 5 mm of contact error around a 35 mm robot.
+        // NOTE: 5 m/s² reaches the 0.3 m/s wheel limit in 60 ms: the motors are never the
+        // bottleneck of this controller, contacts still bound the forces.
+        Self {
+            time_step: 0.01,
+            mass: 0.08,
+            max_linear_accel: 5.0,
+            max_angular_accel: 200.0,
+            max_lateral_accel: 5.0,
+            length_unit: 0.01,
+            ccd: false,
+            soft_ccd_distance: 0.01,
+            velocity_resolution: 1e-4,
+        }
+    }
+}
+
+impl PlantParams {
+    /// Step in [1e-5, 0.1] s, masses and limits finite and > 0.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_positive("plant.time_step", self.time_step)?;
+        check_positive("plant.mass", self.mass)?;
+        check_positive("plant.max_linear_accel", self.max_linear_accel)?;
+        check_positive("plant.max_angular_accel", self.max_angular_accel)?;
+        check_positive("plant.max_lateral_accel", self.max_lateral_accel)?;
+        check_positive("plant.length_unit", self.length_unit)?;
+        check_finite("plant.velocity_resolution", self.velocity_resolution)?;
+        check_finite("plant.soft_ccd_distance", self.soft_ccd_distance)?;
+        // NOTE: bounds that keep a run finite: a 10 µs–0.1 s step.
+        check_range("plant.time_step", self.time_step, 1e-5, 0.1)
+    }
+}
+
+/// A simulated robot: it takes wheel commands for one fixed step and reports its pose.
+pub trait Plant {
+    /// The pose now.
+    fn pose(&self) -> Pose;
+    /// Advances one step of [`Plant::time_step`] with the commanded wheel speeds.
+    fn step(&mut self, wheels: WheelSpeeds);
+    /// The fixed step \[s\].
+    fn time_step(&self) -> Real;
+    /// Whether the plant's own contact model reports the robot touching an obstacle.
+    fn in_contact(&self) -> bool {
+        false
+    }
+}
