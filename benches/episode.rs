@@ -1,4 +1,4 @@
-//! Whole-episode benches: `maps/paper-fig15.ron`, and 100 sparse stress maps on one thread.
+//! Whole-episode benches: `maps/cluttered-room.ron`, and 100 sparse stress maps on one thread.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
@@ -9,7 +9,7 @@ use std::hint::black_box;
 fn episodes(c: &mut Criterion) {
     let config = Config::default();
     let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/paper-fig15.ron");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/cluttered-room.ron");
     let fig15 = Map::load(&path, config.robot.body_radius).expect("shipped map");
     let mut group = c.benchmark_group("episode");
     group.sample_size(20);

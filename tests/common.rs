@@ -2,7 +2,7 @@
 
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::sim::episode::{EpisodeResult, PlantKind, RunSettings, StepRecord, run_map};
-use hybridnav::{Config, ControllerKind, Map};
+use hybridnav::{Config, ControllerKind, Map, Preset};
 use std::path::{Path, PathBuf};
 
 /// Path of a shipped map.
@@ -33,7 +33,23 @@ pub fn run(
     controller: ControllerKind,
     plant: PlantKind,
 ) -> (EpisodeResult, Vec<StepRecord>) {
-    let mut settings = RunSettings::new(Config::default(), Some(rule), controller);
+    run_with(map, &Config::default(), rule, controller, plant)
+}
+
+/// Both presets, named.
+pub fn presets() -> [(&'static str, Config); 2] {
+    [("paper", Config::preset(Preset::Paper)), ("hybridnav", Config::preset(Preset::Hybridnav))]
+}
+
+/// Runs `map` with `config`, the given rule, controller and plant; keeps the trace.
+pub fn run_with(
+    map: &Map,
+    config: &Config,
+    rule: SelectionRule,
+    controller: ControllerKind,
+    plant: PlantKind,
+) -> (EpisodeResult, Vec<StepRecord>) {
+    let mut settings = RunSettings::new(config.clone(), Some(rule), controller);
     settings.plant = plant;
     let mut records = Vec::new();
     let result = run_map(map, &settings, |r| records.push(*r));

@@ -54,7 +54,7 @@ fn free_plant_tracks_the_commanded_unicycle_speeds() {
 
 #[test]
 fn paper_scenes_reach_the_target_certified_without_collision() {
-    for name in ["paper-fig13.ron", "paper-fig15.ron"] {
+    for name in ["paper-fig13.ron", "cluttered-room.ron"] {
         let map = load(name);
         let (r, _) = run(&map, SelectionRule::Proposed, ControllerKind::Hybrid, PlantKind::Rapier);
         assert_eq!(r.outcome, Outcome::Reached, "{name}: {r:?}");

@@ -20,7 +20,7 @@ fn settings(config: Config, seed: u64) -> RunSettings {
 
 #[test]
 fn noisy_runs_are_deterministic_per_seed_and_differ_across_seeds() {
-    let map = load("paper-fig15.ron");
+    let map = load("cluttered-room.ron");
     let disturbance =
         DisturbanceParams { wheel_noise: 0.2, pose_noise: 0.002, actuator_lag: 0.02, ..Default::default() };
     let config = Config { disturbance, ..Default::default() };
@@ -81,7 +81,7 @@ fn a_longer_control_period_holds_the_command() {
 
 #[test]
 fn the_pid_baseline_tracks_the_limit_cycle_on_the_paper_scenes() {
-    for name in ["paper-fig13.ron", "paper-fig15.ron", "two-in-a-row.ron"] {
+    for name in ["paper-fig13.ron", "cluttered-room.ron", "two-in-a-row.ron"] {
         let map = load(name);
         let mut config = Config::default();
         config.tracking.tracker = Tracker::Pid;

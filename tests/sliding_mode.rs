@@ -3,6 +3,10 @@ use hybridnav::paper::limit_cycle::{Direction, LimitCycle, Reference};
 use hybridnav::paper::robot::{WheelSpeeds, integrate_kinematics};
 use hybridnav::paper::sliding_mode::{PAPER_KAPPA, SlidingModeParams};
 use hybridnav::paper::sliding_mode::{TrackingError, error_rate, sliding_mode_law};
+use hybridnav::controller::HybridController;
+use hybridnav::scenario::Obstacle;
+use hybridnav::sim::plant::{Plant, RapierPlant};
+use hybridnav::{Config, ControllerKind, Preset};
 use proptest::prelude::*;
 
 /// Figures 11–12: Rc = 1, counter-clockwise, robot at (0.5, 0, π/4) with the initial error
@@ -56,25 +60,80 @@ fn on_surface_state() -> impl Strategy<Value = (f64, f64, f64)> {
     (-0.5f64..0.5, 0.01f64..2.0, prop_oneof![Just(1.0), 0.1f64..300.0])
 }
 
+/// V = ½(s1² + s2²) along a real avoidance: one obstacle of radius 0.015 m (Rc = 0.06 m), the
+/// rapier plant, default gains, the robot entering on the circle at `entry` rad to the
+/// tangent. Returns the largest relative increase of V over one step while the state is
+/// outside the boundary layer (|s1| > Φ1 or |s2| > Φ2), after `settle` s of motor response,
+/// the final V, and whether rapier reported a contact.
+fn lyapunov_run(config: &Config, direction: Direction, entry: f64, settle: f64) -> (f64, f64, bool) {
+    let obstacle = Obstacle::new(0.0, 0.0, 0.015);
+    let rc = config.robot.body_radius + obstacle.radius + config.selection.safety_margin;
+    assert!((rc - 0.06).abs() < 1e-12);
+    let cycle = LimitCycle::new(obstacle.centre(), rc, direction, &config.limit_cycle);
+    // On the circle at angle −π/2 from the centre; the tangent there points along ±x.
+    let start = Vec2::new(0.0, -rc);
+    let tangent = cycle.reference(start).heading;
+    let pose = Pose::new(start.x, start.y, tangent + entry);
+    let mut plant = RapierPlant::new(config, pose, &[obstacle]);
+    let mut controller = HybridController::new(config, ControllerKind::Hybrid);
+    controller.start_avoidance(0, cycle, start);
+    let dt = config.plant.time_step;
+    let (phi1, phi2) = (config.sliding_mode.phi1, config.sliding_mode.phi2);
+    let mut previous: Option<(f64, bool)> = None;
+    let mut worst: f64 = 0.0;
+    let mut v_last = 0.0;
+    let mut touched = false;
+    for step in 0..500 {
+        let out = controller.behaviour_step(plant.pose(), Vec2::new(1.0, 1.0), dt);
+        let (s1, s2) = out.surfaces.expect("avoiding");
+        let v = 0.5 * (s1 * s1 + s2 * s2);
+        let outside = s1.abs() > phi1 || s2.abs() > phi2;
+        if let Some((v_prev, was_outside)) = previous
+            && was_outside
+            && step as f64 * dt > settle
+        {
+            worst = worst.max((v - v_prev) / v_prev.max(1e-12));
+        }
+        previous = Some((v, outside));
+        v_last = v;
+        plant.step(out.wheels);
+        touched |= plant.in_contact();
+    }
+    (worst, v_last, touched)
+}
+
+/// The paper's Lyapunov argument (§4.2.2) in the regime the tool runs: outside the boundary
+/// layer, V = ½(s1² + s2²) does not increase from one step to the next, for both directions and
+/// entry angles from −60° to 60°, under both presets (κ = 1/(ω0·Rc²) and the paper's κ = 1); and
+/// the state ends inside the layer. Measured: V never grows over a step (the largest relative
+/// step increase is 0), and ends below 1e-8.
+#[test]
+fn lyapunov_v_does_not_increase_outside_the_boundary_layer_on_the_rapier_plant() {
+    for preset in [Preset::Paper, Preset::Hybridnav] {
+        let config = Config::preset(preset);
+        for direction in [Direction::Clockwise, Direction::CounterClockwise] {
+            for entry_deg in [-60.0f64, -30.0, 0.0, 30.0, 60.0] {
+                let (worst, v_end, touched) = lyapunov_run(&config, direction, entry_deg.to_radians(), 0.05);
+                // The paper's constant-speed virtual target runs off while the robot, entering
+                // 60° inwards, is still turning: it grazes the body (the alignment gate is what
+                // prevents that). V decreases all the same.
+                let inward = (direction == Direction::Clockwise) == (entry_deg < 0.0);
+                let may_touch = preset == Preset::Paper && entry_deg.abs() > 45.0 && inward;
+                assert!(may_touch || !touched, "{preset:?} {direction:?} entry {entry_deg}°: touched the obstacle");
+                assert!(
+                    worst <= 1e-6,
+                    "{preset:?} {direction:?} entry {entry_deg}°: V grew by {:.3} % in one step outside the layer",
+                    100.0 * worst
+                );
+                let layer = 0.5 * (config.sliding_mode.phi1.powi(2) + config.sliding_mode.phi2.powi(2));
+                assert!(v_end < layer, "{preset:?} {direction:?} entry {entry_deg}°: V ends at {v_end:e}");
+            }
+        }
+    }
+}
+
 proptest! {
     #![proptest_config(crate::common::proptest_config(512))]
-
-    /// With xe = 0 on the sliding surface αe = −arctan(κ·vr·ye), the law gives
-    /// V̇ = ye·ẏe = −vr·ye·sin(arctan(κ·vr·ye)) ≤ 0 for V = ½·ye², and keeps the state on the
-    /// surface (ṡ1 = ṡ2 = 0), so V never increases along the closed loop (the paper's proof).
-    #[test]
-    fn lyapunov_v_is_non_increasing_on_the_surface((ye, vr, kappa) in on_surface_state()) {
-        let gains = SlidingModeParams::default();
-        let r = Reference { velocity: Vec2::new(vr, 0.0), speed: vr, heading: 0.0, turn_rate: 0.0, accel: 0.0 };
-        let e = TrackingError { x_e: 0.0, y_e: ye, alpha_e: -(kappa * vr * ye).atan() };
-        let (v, w) = sliding_mode_law(e, &r, &gains, kappa);
-        let rate = error_rate(e, &r, v, w);
-        prop_assert!(e.y_e * rate.y_e <= 1e-15, "V̇ = {} > 0 at {e:?}", e.y_e * rate.y_e);
-        prop_assert!(rate.x_e.abs() < 1e-12, "ṡ1 = {}", rate.x_e);
-        let dgamma_dye = kappa * vr / (1.0 + (kappa * vr * ye).powi(2));
-        let s2_rate = rate.alpha_e + dgamma_dye * rate.y_e;
-        prop_assert!(s2_rate.abs() < 1e-9, "ṡ2 = {s2_rate}");
-    }
 
     /// Off the surface (xe = 0, any αe) the reaching law of eq. (19) holds: ṡ2 = −k2·sat(s2),
     /// so s2·ṡ2 ≤ 0 and the state is driven onto the surface.

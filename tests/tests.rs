@@ -12,6 +12,8 @@ mod cli;
 mod clutter;
 /// Config: RON round trip, unknown fields, invalid values.
 mod config;
+/// Each extension's switch is live; the latch, urgency and gate contracts.
+mod extensions;
 /// Tables 1–2, the sign check, the fast inference path against eq. (5)–(6).
 mod fuzzy_tables;
 /// Hostile input: the corpus, generated files, mutations.
@@ -20,10 +22,12 @@ mod hostile;
 mod invariants;
 /// Figure 8 and the direction rule of eq. (8)–(9).
 mod limit_cycle;
-/// Figures 13–14: proposed against standard on the paper's scene.
+/// Figures 13–15 under both presets: proposed against standard, smoothness, clutter.
 mod paper_scenes;
 /// The rapier plant: contacts stop the robot; paper scenes certified.
 mod physics;
+/// Presets, the shipped paper config, moved keys, the paper folder's imports.
+mod presets;
 /// Disturbances, model mismatch, the PID baseline, the sweep.
 mod robustness;
 /// Figures 11–12 and the Lyapunov property of the sliding surface.

@@ -199,7 +199,7 @@ pub struct QuickBench {
     pub bare_physics_step_us: Real,
     /// Certificate step with 30 obstacles \[ns\].
     pub certificate_step_ns: Real,
-    /// Closed-loop steps per second of a whole episode on one core (paper-fig15-like scene).
+    /// Closed-loop steps per second of a whole episode on one core (cluttered-room-like scene).
     pub episode_steps_per_s: Real,
 }
 

@@ -16,6 +16,8 @@ pub struct RunReport<'a> {
     pub selection: &'static str,
     /// `hybrid|fuzzy`.
     pub controller: &'static str,
+    /// `paper|hybridnav`: the preset the config was read over.
+    pub preset: &'static str,
     /// Simulated time \[s\].
     pub sim_time_s: f64,
     /// Control steps.
@@ -46,7 +48,13 @@ pub struct RunReport<'a> {
 
 impl<'a> RunReport<'a> {
     /// The report of `result` on map `map`.
-    pub fn new(map: &'a str, selection: &'static str, controller: &'static str, result: &EpisodeResult) -> Self {
+    pub fn new(
+        map: &'a str,
+        preset: &'static str,
+        selection: &'static str,
+        controller: &'static str,
+        result: &EpisodeResult,
+    ) -> Self {
         let c = &result.certificate;
         Self {
             map,
@@ -54,6 +62,7 @@ impl<'a> RunReport<'a> {
             verdict: c.verdict.label(),
             selection,
             controller,
+            preset,
             sim_time_s: result.sim_time_s,
             steps: result.steps,
             path_length_m: result.path_length_m,
@@ -78,11 +87,12 @@ impl<'a> RunReport<'a> {
     /// A short human summary.
     pub fn to_text(&self) -> String {
         let mut text = format!(
-            "{}: {} ({}), verdict {}\n  {} / {}: {:.2} s, {} steps, path {:.4} m, final distance {:.4} m\n  min clearance {:.4} m at {:.2} s, {} margin steps, {} avoidance activations, {} mode switches\n  controller step {:.0} ns",
+            "{}: {} ({}), verdict {}\n  {} / {} / {}: {:.2} s, {} steps, path {:.4} m, final distance {:.4} m\n  min clearance {:.4} m at {:.2} s, {} margin steps, {} avoidance activations, {} mode switches\n  controller step {:.0} ns",
             self.map,
             self.outcome,
             if self.outcome == "reached" { "target reached" } else { "target not reached" },
             self.verdict,
+            self.preset,
             self.controller,
             self.selection,
             self.sim_time_s,
