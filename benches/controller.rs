@@ -3,7 +3,7 @@
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use hybridnav::controller::ObstacleSet;
-use hybridnav::experiments::bench::{AvoidanceBench, fuzzy_inputs, probe_poses, recorded_poses, scene};
+use hybridnav::experiments::bench::fixtures::{AvoidanceBench, fuzzy_inputs, probe_poses, recorded_poses, scene};
 use hybridnav::math::Vec2;
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::paper::attraction::AttractionController;

@@ -3,7 +3,7 @@
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use hybridnav::Config;
-use hybridnav::experiments::bench::{BareWorld, open_line_scene, recorded_poses, scene};
+use hybridnav::experiments::bench::fixtures::{BareWorld, open_line_scene, recorded_poses, scene};
 use hybridnav::paper::robot::WheelSpeeds;
 use hybridnav::sim::certificate::Certificate;
 use hybridnav::sim::plant::{Plant, RapierPlant};

@@ -116,15 +116,24 @@ pub fn read_text(path: &std::path::Path) -> Result<String, LoadError> {
     })
 }
 
-/// Deserialises RON, turning ron's spanned error into a [`LoadError::Syntax`].
+/// Deserialises RON, turning ron's spanned error into a [`LoadError::Syntax`] whose message
+/// starts with the path of the field, e.g. `obstacles[0].radius: invalid type: …`.
 pub fn parse_ron<T: serde::de::DeserializeOwned>(text: &str, origin: &str) -> Result<T, LoadError> {
     let options = ron::Options::default()
         .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
         .with_recursion_limit(64);
-    options.from_str(text).map_err(|e| LoadError::Syntax {
+    let syntax = |e: ron::error::SpannedError, path: String| LoadError::Syntax {
         origin: origin.to_owned(),
         line: e.span.start.line,
         column: e.span.start.col,
-        message: e.code.to_string(),
-    })
+        message: if path.is_empty() || path == "." { e.code.to_string() } else { format!("{path}: {}", e.code) },
+    };
+    let mut deserializer = ron::Deserializer::from_str_with_options(text, &options).map_err(|e| syntax(e, String::new()))?;
+    let value = serde_path_to_error::deserialize(&mut deserializer).map_err(|e| {
+        let path = e.path().to_string();
+        let spanned = deserializer.span_error(e.into_inner());
+        syntax(spanned, path)
+    })?;
+    deserializer.end().map_err(|e| syntax(deserializer.span_error(e), String::new()))?;
+    Ok(value)
 }

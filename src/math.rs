@@ -190,3 +190,21 @@ pub fn positive_number<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Rea
         Err(D::Error::custom(format!("radius must be a finite number > 0, found {value}")))
     }
 }
+
+/// serde for a quantity that may be +∞ (the clearance of a map without obstacles): written as
+/// JSON `null` (JSON has no infinity) and read back from `null` as +∞, so a report reads back
+/// what it wrote.
+pub mod infinity_as_null {
+    use super::Real;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    /// Writes a finite value as itself and any other as `null`.
+    pub fn serialize<S: Serializer>(value: &Real, serializer: S) -> Result<S::Ok, S::Error> {
+        if value.is_finite() { serializer.serialize_f64(*value) } else { serializer.serialize_none() }
+    }
+
+    /// Reads a number, or `null` as +∞.
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Real, D::Error> {
+        Ok(Option::<Real>::deserialize(deserializer)?.unwrap_or(Real::INFINITY))
+    }
+}

@@ -2,7 +2,7 @@
 //! a global allocator that tallies the current thread's allocations only.
 
 use hybridnav::controller::ObstacleSet;
-use hybridnav::experiments::bench::{recorded_poses, scene};
+use hybridnav::experiments::bench::fixtures::{recorded_poses, scene};
 use hybridnav::sim::certificate::Certificate;
 use hybridnav::{Config, ControllerKind, HybridController};
 use std::alloc::{GlobalAlloc, Layout, System};

@@ -20,23 +20,24 @@ fn records(config: &Config, density: Density, obstacles: usize, maps: usize) -> 
         .collect()
 }
 
-/// Every extension's switch is live: leaving it out of the default changes at least one episode
-/// of a small batch where it can act (dense clutter, and the `standard` rule for ξ).
+/// Every extension's switch is live: flipping it in the default changes at least one episode
+/// of a small batch where it can act (dense or sparse clutter; the `standard` rule for ξ).
 #[test]
 fn every_extension_switch_changes_some_episode() {
     let full = Config::preset(Preset::Hybridnav);
     let mut standard = full.clone();
     standard.selection.rule = SelectionRule::Standard;
     let dense = records(&full, Density::Dense, 30, 24);
+    let sparse = records(&full, Density::Sparse, 20, 24);
     let std_sparse = records(&standard, Density::Sparse, 20, 24);
     for x in Extension::ALL {
         let mut without = full.clone();
-        without.extensions.set_enabled(x, false);
+        without.extensions.set_enabled(x, !full.extensions.is_enabled(x));
         let changed = if x == Extension::DetectionMargin {
             without.selection.rule = SelectionRule::Standard;
             records(&without, Density::Sparse, 20, 24) != std_sparse
         } else {
-            records(&without, Density::Dense, 30, 24) != dense
+            records(&without, Density::Dense, 30, 24) != dense || records(&without, Density::Sparse, 20, 24) != sparse
         };
         assert!(changed, "switching {} off changed no episode", x.label());
     }
@@ -60,6 +61,7 @@ fn the_direction_latch_is_cleared_when_avoidance_ends() {
     let set = ObstacleSet::for_map(&map, &config);
     let target = map.target.to_vec();
     let mut c = HybridController::new(&config, ControllerKind::Hybrid);
+    assert!(config.extensions.inherit_direction.enabled);
     let approaching = c.step(Pose::new(0.1, 0.0, 0.0), target, &set, 0.01);
     assert_eq!(approaching.obstacle, Some(0));
     assert!(c.latched().is_some(), "avoidance latches its cluster's direction");

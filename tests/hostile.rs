@@ -88,7 +88,7 @@ fn empty_and_binary_files_are_refused() {
 /// 10⁵ obstacles: valid, loaded, checked and run to a clean end.
 #[test]
 fn a_map_of_100_000_obstacles_runs_to_a_clean_end() {
-    let map = hybridnav::experiments::bench::scene(100_000, 9);
+    let map = hybridnav::experiments::bench::fixtures::scene(100_000, 9);
     assert_eq!(map.obstacles.len(), 100_000);
     let file = scratch("map-100k.ron");
     std::fs::write(&file, map.to_ron_string().unwrap()).unwrap();

@@ -119,10 +119,10 @@ proptest! {
         rule in prop_oneof![Just(hybridnav::paper::action_selection::SelectionRule::Proposed), Just(hybridnav::paper::action_selection::SelectionRule::Standard)],
     ) {
         let config = Config::default();
-        let map = hybridnav::experiments::bench::scene(n, seed);
+        let map = hybridnav::experiments::bench::fixtures::scene(n, seed);
         let set = ObstacleSet::for_map(&map, &config);
         let target = map.target.to_vec();
-        for p in hybridnav::experiments::bench::probe_poses(&map, 50, seed) {
+        for p in hybridnav::experiments::bench::fixtures::probe_poses(&map, 50, seed) {
             let grid = set.select_by_rule(rule, p.position(), target).map(|a| a.index);
             let scan = set.select_by_scan(rule, p.position(), target).map(|a| a.index);
             prop_assert_eq!(grid, scan, "at {:?}", p);

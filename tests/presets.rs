@@ -17,14 +17,15 @@ fn shipped_paper_config_equals_the_paper_preset() {
 }
 
 /// The `paper` preset switches every extension off and keeps SPEC's values and the tuned
-/// gains; `hybridnav` switches every one on.
+/// gains; `hybridnav` switches every one on but `keep_active` (it measured worse).
 #[test]
 fn the_paper_preset_has_every_extension_off_and_the_tuned_gains() {
     let paper = Config::preset(Preset::Paper);
     let hybridnav = Config::preset(Preset::Hybridnav);
     for x in Extension::ALL {
         assert!(!paper.extensions.is_enabled(x), "{} is on in the paper preset", x.label());
-        assert!(hybridnav.extensions.is_enabled(x), "{} is off in the hybridnav preset", x.label());
+        let expected = x != Extension::KeepActive;
+        assert_eq!(hybridnav.extensions.is_enabled(x), expected, "{} in the hybridnav preset", x.label());
     }
     assert_eq!(paper.sliding_mode, hybridnav.sliding_mode, "gains are the paper's law's, not extensions");
     assert_eq!(paper.sliding_mode.k2, 5.0);

@@ -1,9 +1,10 @@
 //! `hybridnav ablate`: what each of our extensions buys, on the same maps.
 //!
-//! The ladder starts from the `paper` preset and adds the extensions one at a time in the
-//! order of [`Extension::ALL`] (cumulative), ending at the `hybridnav` preset; then the full
-//! default with each extension left out; then the gain sensitivity (k2 = 1 rad/s, SPEC §5's
-//! first guess) under both presets. Only the switches and k2 change between rows: every other
+//! The ladder starts from the `paper` preset and adds the `hybridnav` preset's extensions one
+//! at a time in the order of [`Extension::ALL`] (cumulative), ending at the `hybridnav` preset;
+//! then that default with each of its extensions left out, and with each extension it leaves
+//! off added; then the gain sensitivity (k2 = 1 rad/s, SPEC §5's first guess) under both
+//! presets. Only the switches and k2 change between rows: every other
 //! parameter is the given config's.
 
 use crate::config::Config;
@@ -39,22 +40,25 @@ pub struct AblationRow {
 /// use hybridnav::experiments::ablation::ladder;
 /// let rungs = ladder(&hybridnav::Config::default());
 /// assert_eq!(rungs[0].label, "paper");
-/// assert_eq!(rungs.iter().filter(|r| r.label.starts_with("hybridnav −")).count(), 10);
+/// assert_eq!(rungs.iter().filter(|r| r.label.starts_with("hybridnav −")).count(), 9);
+/// assert_eq!(rungs.iter().filter(|r| r.label.starts_with("hybridnav +")).count(), 1);
 /// ```
 pub fn ladder(config: &Config) -> Vec<Rung> {
     let with = |extensions: Extensions| Config { extensions, ..config.clone() };
     let paper = Extensions::paper();
     let mut rungs = vec![Rung { label: "paper".into(), config: with(paper.clone()) }];
+    let full = Extensions::default();
     let mut cumulative = paper.clone();
-    for x in Extension::ALL {
+    for x in Extension::ALL.into_iter().filter(|&x| full.is_enabled(x)) {
         cumulative.set_enabled(x, true);
         rungs.push(Rung { label: format!("+ {}", x.label()), config: with(cumulative.clone()) });
     }
-    let full = Extensions::default();
     for x in Extension::ALL {
-        let mut without = full.clone();
-        without.set_enabled(x, false);
-        rungs.push(Rung { label: format!("hybridnav − {}", x.label()), config: with(without) });
+        let mut flipped = full.clone();
+        let on = full.is_enabled(x);
+        flipped.set_enabled(x, !on);
+        let sign = if on { '−' } else { '+' };
+        rungs.push(Rung { label: format!("hybridnav {sign} {}", x.label()), config: with(flipped) });
     }
     for (name, extensions) in [("paper", paper), ("hybridnav", full)] {
         let mut c = with(extensions);

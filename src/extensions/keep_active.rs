@@ -3,8 +3,10 @@
 //!
 //! NOTE: the paper re-applies §3.2 every step; with two annoying obstacles the nearest
 //! projection on (l) can swap as the robot orbits, and every swap restarts the virtual target
-//! (SPEC §3's flip-flop). Measured effect: see the ablation table in the README. Off:
-//! `extensions.keep_active.enabled: false`.
+//! (SPEC §3's flip-flop). Measured, it does more harm than good once `urgency` is on: with
+//! `stress --maps 1000 --density dense --obstacles 30` the default reaches 98.4 % without it
+//! and 96.2 % with it (seed 1: 98.4 % against 95.5 %), sparse maps 100 % either way. So it is
+//! off in both presets; on: `extensions.keep_active.enabled: true`.
 
 use serde::{Deserialize, Serialize};
 
@@ -12,12 +14,12 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct KeepActive {
-    /// On in the `hybridnav` preset, off in `paper`.
+    /// Off in both presets (it measured worse, see above).
     pub enabled: bool,
 }
 
 impl Default for KeepActive {
     fn default() -> Self {
-        Self { enabled: true }
+        Self { enabled: false }
     }
 }

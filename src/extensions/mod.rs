@@ -3,7 +3,8 @@
 //! blocks in `crate::paper` know nothing of these; `crate::controller` composes both.
 //!
 //! Every extension has `enabled`; the `paper` preset turns all of them off
-//! ([`Extensions::paper`]).
+//! ([`Extensions::paper`]), the `hybridnav` preset ([`Extensions::default`]) all but
+//! `keep_active`, which measured worse.
 
 mod alignment_gate;
 mod detection_margin;

@@ -2,9 +2,9 @@
 //! avoided even when the selection rule does not see it.
 //!
 //! NOTE: the paper's rules look along (l), but the robot does not always move along (l): it
-//! may start facing away, or orbit into a neighbour's circle. With `keep_active` on, the active
-//! obstacle is also kept while it is urgent, and another urgent obstacle takes over only when
-//! the robot is `hysteresis` deeper inside its circle. Measured effect: see the ablation table
+//! may start facing away, or orbit into a neighbour's circle. With `keep_active` on (off by
+//! default), the active obstacle is also kept while it is urgent, and another urgent obstacle
+//! takes over only when the robot is `hysteresis` deeper inside its circle. Measured effect: see the ablation table
 //! in the README. Off: `extensions.urgency.enabled: false`.
 
 use crate::math::{ParamError, Real, Vec2, check_non_negative};

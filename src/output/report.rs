@@ -26,7 +26,8 @@ pub struct RunReport<'a> {
     pub path_length_m: f64,
     /// Final distance to the target \[m\].
     pub final_distance_m: f64,
-    /// Minimum clearance over continuous time \[m\].
+    /// Minimum clearance over continuous time \[m\] (`null`: no obstacles).
+    #[serde(serialize_with = "crate::math::infinity_as_null::serialize")]
     pub min_clearance_m: f64,
     /// When \[s\].
     pub min_clearance_time_s: f64,

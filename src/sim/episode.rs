@@ -211,11 +211,13 @@ pub fn run_loop<P: Plant>(
     let outcome = loop {
         let distance = (pose.position() - target).norm();
         best = best.min(distance);
-        if distance <= c.episode.goal_tolerance {
-            break Outcome::Reached;
-        }
+        // The certificate first: a step that touched an obstacle on its way to the goal ends
+        // the run as a collision, never as `reached`.
         if certificate.report().verdict == Verdict::Collision && c.episode.stop_on_collision {
             break Outcome::Collision;
+        }
+        if distance <= c.episode.goal_tolerance {
+            break Outcome::Reached;
         }
         if steps >= max_steps {
             break Outcome::Timeout;

@@ -31,7 +31,8 @@ pub struct EpisodeRecord {
     pub path_length_m: f64,
     /// Simulated time \[s\].
     pub sim_time_s: f64,
-    /// Minimum clearance \[m\].
+    /// Minimum clearance \[m\] (+∞, written `null`, for a map without obstacles).
+    #[serde(with = "crate::math::infinity_as_null")]
     pub min_clearance_m: f64,
     /// Control steps.
     pub steps: usize,

@@ -9,12 +9,16 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 pub struct Distribution {
     /// Smallest value.
+    #[serde(with = "crate::math::infinity_as_null")]
     pub min: f64,
     /// Median (nearest rank).
+    #[serde(with = "crate::math::infinity_as_null")]
     pub median: f64,
     /// 95th percentile (nearest rank).
+    #[serde(with = "crate::math::infinity_as_null")]
     pub p95: f64,
     /// Largest value.
+    #[serde(with = "crate::math::infinity_as_null")]
     pub max: f64,
 }
 

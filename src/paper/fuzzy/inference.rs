@@ -1,6 +1,6 @@
 //! Zero-order Sugeno inference, eq. (5)–(6), over the 5×7 rule base.
 
-use super::membership::{EvenSets, even_spacing, memberships};
+use super::membership::{EvenSets, even_spacing, log_memberships};
 use super::params::{FuzzyParams, TNorm};
 use super::rules::{ANGLE_SETS, DISTANCE_SETS, RuleTable};
 use crate::math::Real;
@@ -25,6 +25,14 @@ fn table_values(table: &RuleTable, levels: &[Real; 5], scale: Real) -> [[Real; A
     table.map(|row| row.map(|level| levels[level.index()] * scale))
 }
 
+/// Whether ρᵏ·Kₖ of [`EvenSets`] stays within f64 over the domain: its largest exponent is
+/// (N − 1)²·h²/σ² (ρ^(N−1) at the far end), so narrow sets (σφ below about 0.12 rad for the
+/// default centres) overflow to ∞ and give ∞·0 = NaN. Those take the log-domain path.
+fn fits_in_f64<const N: usize>(spacing: Real, sigma: Real) -> bool {
+    let span = (N - 1) as Real * spacing / sigma;
+    span * span < 600.0
+}
+
 impl SugenoInference {
     /// Builds the inference from the configuration; `nav_speed` scales the consequents \[m/s\].
     pub fn new(config: &FuzzyParams, nav_speed: Real) -> Self {
@@ -37,17 +45,23 @@ impl SugenoInference {
             left: table_values(&config.left_table, &config.levels, nav_speed),
             t_norm: config.t_norm,
             even: match (even_spacing(&config.distance_centres), even_spacing(&config.angle_centres), config.t_norm) {
-                (Some(hd), Some(hp), TNorm::Product) => Some((
+                (Some(hd), Some(hp), TNorm::Product)
+                    if fits_in_f64::<DISTANCE_SETS>(hd, config.distance_sigma)
+                        && fits_in_f64::<ANGLE_SETS>(hp, config.angle_sigma) =>
+                {
+                    Some((
                     EvenSets::new(&config.distance_centres, hd, config.distance_sigma),
                     EvenSets::new(&config.angle_centres, hp, config.angle_sigma),
-                )),
+                    ))
+                }
                 _ => None,
             },
         }
     }
 
-    /// Whether the one-`exp`-per-input form and the bilinear sums are used (product t-norm
-    /// and evenly spaced sets); otherwise every strength is evaluated directly.
+    /// Whether the one-`exp`-per-input form and the bilinear sums are used (product t-norm,
+    /// evenly spaced sets, and σ wide enough that ρᵏ stays finite); otherwise every strength is
+    /// evaluated in the log domain.
     pub fn uses_fast_path(&self) -> bool {
         self.even.is_some()
     }
@@ -63,12 +77,33 @@ impl SugenoInference {
         }
         let d = d.clamp(self.d_centres[0], self.d_centres[DISTANCE_SETS - 1]);
         let phi = phi.clamp(self.phi_centres[0], self.phi_centres[ANGLE_SETS - 1]);
-        let mu_d = memberships(d, &self.d_centres, self.d_sigma);
-        let mu_phi = memberships(phi, &self.phi_centres, self.phi_sigma);
-        match self.t_norm {
-            TNorm::Product => self.bilinear(&mu_d, &mu_phi),
-            TNorm::Min => self.min_strengths(&mu_d, &mu_phi),
+        self.log_domain(&log_memberships(d, &self.d_centres, self.d_sigma), &log_memberships(phi, &self.phi_centres, self.phi_sigma))
+    }
+
+    /// eq. (5)–(6) with the strengths taken in the log domain and scaled by the largest, so
+    /// that sets of any accepted width give a finite weighted average (where every μ would
+    /// underflow to 0 the literal quotient is 0/0).
+    fn log_domain(&self, log_d: &[Real; DISTANCE_SETS], log_phi: &[Real; ANGLE_SETS]) -> WheelSpeeds {
+        let strength = |a: Real, b: Real| match self.t_norm {
+            TNorm::Product => a + b,
+            TNorm::Min => a.min(b),
+        };
+        let mut top = Real::NEG_INFINITY;
+        for &a in log_d {
+            for &b in log_phi {
+                top = top.max(strength(a, b));
+            }
         }
+        let (mut num_r, mut num_l, mut den) = (0.0, 0.0, 0.0);
+        for ((y, z), &a) in self.right.iter().zip(&self.left).zip(log_d) {
+            for ((&yj, &zj), &b) in y.iter().zip(z).zip(log_phi) {
+                let w = (strength(a, b) - top).exp();
+                num_r += w * yj;
+                num_l += w * zj;
+                den += w;
+            }
+        }
+        WheelSpeeds { right: num_r / den, left: num_l / den }
     }
 
     #[inline]
@@ -89,18 +124,6 @@ impl SugenoInference {
         WheelSpeeds { right: num_r * inv, left: num_l * inv }
     }
 
-    fn min_strengths(&self, mu_d: &[Real; DISTANCE_SETS], mu_phi: &[Real; ANGLE_SETS]) -> WheelSpeeds {
-        let (mut num_r, mut num_l, mut den) = (0.0, 0.0, 0.0);
-        for ((y, z), &md) in self.right.iter().zip(&self.left).zip(mu_d) {
-            for ((&yj, &zj), &mp) in y.iter().zip(z).zip(mu_phi) {
-                let w = md.min(mp);
-                num_r += w * yj;
-                num_l += w * zj;
-                den += w;
-            }
-        }
-        WheelSpeeds { right: num_r / den, left: num_l / den }
-    }
 }
 
 impl SugenoInference {

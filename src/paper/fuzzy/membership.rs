@@ -14,10 +14,13 @@ pub fn sigma_for_spacing(spacing: Real) -> Real {
     spacing / (2.0 * (2.0 * std::f64::consts::LN_2).sqrt())
 }
 
-/// Memberships of `x` in `N` Gaussian sets with a common σ, each evaluated directly.
+/// ln μₖ(x) = −(x − cₖ)²/(2σ²) for `N` Gaussian sets with a common σ.
 #[inline]
-pub fn memberships<const N: usize>(x: Real, centres: &[Real; N], sigma: Real) -> [Real; N] {
-    std::array::from_fn(|k| gaussian(x, centres[k], sigma))
+pub fn log_memberships<const N: usize>(x: Real, centres: &[Real; N], sigma: Real) -> [Real; N] {
+    std::array::from_fn(|k| {
+        let z = (x - centres[k]) / sigma;
+        -0.5 * z * z
+    })
 }
 
 /// `Some(h)` when `centres` are strictly increasing with a common spacing h (relative

@@ -2,7 +2,7 @@
 
 use super::membership::sigma_for_spacing;
 use super::rules::{RuleTable, TABLE_1_RIGHT, TABLE_2_LEFT};
-use crate::math::{ParamError, Real, check_finite, check_increasing, check_positive};
+use crate::math::{ParamError, Real, check_finite, check_increasing, check_range};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_6};
 
@@ -59,12 +59,14 @@ impl Default for FuzzyParams {
 }
 
 impl FuzzyParams {
-    /// Centres strictly increasing, σ finite and > 0, levels finite.
+    /// Centres strictly increasing, σ in [1e-6, 1e6], levels finite.
     pub fn validate(&self) -> Result<(), ParamError> {
         check_increasing("fuzzy.distance_centres", &self.distance_centres)?;
         check_increasing("fuzzy.angle_centres", &self.angle_centres)?;
-        check_positive("fuzzy.distance_sigma", self.distance_sigma)?;
-        check_positive("fuzzy.angle_sigma", self.angle_sigma)?;
+        // NOTE: σ from 1e-6 to 1e6 (in the input's unit): any set shape a user means, with
+        // (x − c)²/σ² finite over the domain.
+        check_range("fuzzy.distance_sigma", self.distance_sigma, 1e-6, 1e6)?;
+        check_range("fuzzy.angle_sigma", self.angle_sigma, 1e-6, 1e6)?;
         for &level in &self.levels {
             check_finite("fuzzy.levels", level)?;
         }
