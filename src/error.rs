@@ -128,7 +128,8 @@ pub fn parse_ron<T: serde::de::DeserializeOwned>(text: &str, origin: &str) -> Re
         column: e.span.start.col,
         message: if path.is_empty() || path == "." { e.code.to_string() } else { format!("{path}: {}", e.code) },
     };
-    let mut deserializer = ron::Deserializer::from_str_with_options(text, &options).map_err(|e| syntax(e, String::new()))?;
+    let mut deserializer =
+        ron::Deserializer::from_str_with_options(text, &options).map_err(|e| syntax(e, String::new()))?;
     let value = serde_path_to_error::deserialize(&mut deserializer).map_err(|e| {
         let path = e.path().to_string();
         let spanned = deserializer.span_error(e.into_inner());

@@ -80,7 +80,8 @@ fn pass_maps_go_round_on_the_side_equation_9_chooses() {
     for (preset, config) in presets() {
         for (name, expect_above) in [("pass-clockwise.ron", true), ("pass-counter-clockwise.ron", false)] {
             let map = load(name);
-            let (r, trace) = run_with(&map, &config, SelectionRule::Proposed, ControllerKind::Hybrid, PlantKind::Rapier);
+            let (r, trace) =
+                run_with(&map, &config, SelectionRule::Proposed, ControllerKind::Hybrid, PlantKind::Rapier);
             assert_eq!(r.outcome, Outcome::Reached, "{preset} {name}: {r:?}");
             let o = map.obstacles[0];
             let beside: Vec<f64> =

@@ -125,7 +125,8 @@ fn run_fig13_reaches_the_target_under_both_presets() {
 /// `hybridnav config --preset paper` prints the shipped file's configuration.
 #[test]
 fn config_command_prints_the_effective_configuration() {
-    let out = Command::new(env!("CARGO_BIN_EXE_hybridnav")).args(["config", "--preset", "paper"]).output().expect("runs");
+    let out =
+        Command::new(env!("CARGO_BIN_EXE_hybridnav")).args(["config", "--preset", "paper"]).output().expect("runs");
     assert_eq!(out.status.code(), Some(0));
     let text = String::from_utf8(out.stdout).expect("utf-8");
     assert_eq!(Config::from_ron_str(&text, "stdout").expect("parses"), Config::preset(Preset::Paper));

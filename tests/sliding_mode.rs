@@ -1,9 +1,9 @@
+use hybridnav::controller::HybridController;
 use hybridnav::math::{Pose, Vec2};
 use hybridnav::paper::limit_cycle::{Direction, LimitCycle, Reference};
 use hybridnav::paper::robot::{WheelSpeeds, integrate_kinematics};
 use hybridnav::paper::sliding_mode::{PAPER_KAPPA, SlidingModeParams};
 use hybridnav::paper::sliding_mode::{TrackingError, error_rate, sliding_mode_law};
-use hybridnav::controller::HybridController;
 use hybridnav::scenario::Obstacle;
 use hybridnav::sim::plant::{Plant, RapierPlant};
 use hybridnav::{Config, ControllerKind, Preset};

@@ -74,7 +74,13 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
     });
     let label = map_label(&map, &args.map);
     let c = &settings.config;
-    let report = RunReport::new(&label, args.config.preset_label(), c.selection.rule.label(), settings.controller.label(), &result);
+    let report = RunReport::new(
+        &label,
+        args.config.preset_label(),
+        c.selection.rule.label(),
+        settings.controller.label(),
+        &result,
+    );
     if let Some(path) = &args.trace {
         let mut csv = Vec::new();
         hybridnav::output::trace::write_trace(&mut csv, &records)?;

@@ -11,15 +11,9 @@
 use serde::{Deserialize, Serialize};
 
 /// Switch.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(default, deny_unknown_fields)]
 pub struct KeepActive {
     /// Off in both presets (it measured worse, see above).
     pub enabled: bool,
-}
-
-impl Default for KeepActive {
-    fn default() -> Self {
-        Self { enabled: false }
-    }
 }

@@ -171,4 +171,3 @@ impl BareWorld {
         self.world.step();
     }
 }
-

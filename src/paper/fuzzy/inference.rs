@@ -50,8 +50,8 @@ impl SugenoInference {
                         && fits_in_f64::<ANGLE_SETS>(hp, config.angle_sigma) =>
                 {
                     Some((
-                    EvenSets::new(&config.distance_centres, hd, config.distance_sigma),
-                    EvenSets::new(&config.angle_centres, hp, config.angle_sigma),
+                        EvenSets::new(&config.distance_centres, hd, config.distance_sigma),
+                        EvenSets::new(&config.angle_centres, hp, config.angle_sigma),
                     ))
                 }
                 _ => None,
@@ -77,7 +77,10 @@ impl SugenoInference {
         }
         let d = d.clamp(self.d_centres[0], self.d_centres[DISTANCE_SETS - 1]);
         let phi = phi.clamp(self.phi_centres[0], self.phi_centres[ANGLE_SETS - 1]);
-        self.log_domain(&log_memberships(d, &self.d_centres, self.d_sigma), &log_memberships(phi, &self.phi_centres, self.phi_sigma))
+        self.log_domain(
+            &log_memberships(d, &self.d_centres, self.d_sigma),
+            &log_memberships(phi, &self.phi_centres, self.phi_sigma),
+        )
     }
 
     /// eq. (5)–(6) with the strengths taken in the log domain and scaled by the largest, so
@@ -123,7 +126,6 @@ impl SugenoInference {
         let inv = 1.0 / (sum_d * sum_phi);
         WheelSpeeds { right: num_r * inv, left: num_l * inv }
     }
-
 }
 
 impl SugenoInference {
