@@ -131,3 +131,26 @@ fn config_command_prints_the_effective_configuration() {
     let text = String::from_utf8(out.stdout).expect("utf-8");
     assert_eq!(Config::from_ron_str(&text, "stdout").expect("parses"), Config::preset(Preset::Paper));
 }
+
+/// `ablate`: the first row is the paper preset and the last cumulative row the default, each
+/// equal to `stress` of the same maps under that preset (counts and path distribution).
+#[test]
+fn ablate_rows_equal_stress_runs_of_their_presets() {
+    let run = |args: &[&str]| -> serde_json::Value {
+        let out = Command::new(env!("CARGO_BIN_EXE_hybridnav")).args(args).output().expect("runs");
+        assert!(out.status.code().is_some_and(|c| c <= 1), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).expect("one JSON object")
+    };
+    let common = ["--maps", "12", "--seed", "5", "--density", "dense", "--obstacles", "25", "--json"];
+    let ablation = run(&[&["ablate"][..], &common].concat());
+    let rows = ablation["rows"].as_array().expect("rows");
+    assert_eq!(rows[0]["label"], "paper");
+    let last_cumulative = rows.iter().rposition(|r| r["label"].as_str().is_some_and(|l| l.starts_with("+ "))).unwrap();
+    for (row, preset) in [(&rows[0], "paper"), (&rows[last_cumulative], "hybridnav")] {
+        let stress = run(&[&["stress", "--preset", preset][..], &common].concat());
+        for key in ["reached", "collisions", "stuck", "timeouts", "margin_runs"] {
+            assert_eq!(row["summary"][key], stress[key], "{preset}: {key}");
+        }
+        assert_eq!(row["summary"]["path_length_m"], stress["path_length_m"], "{preset}: path");
+    }
+}

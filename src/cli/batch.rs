@@ -370,26 +370,7 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
             args.set.seed,
             config.selection.rule.label()
         );
-        text.push_str(&format!(
-            "{:<36} {:>8} {:>6} {:>6} {:>6} {:>7} {:>9} {:>9} {:>10} {:>8}\n",
-            "row", "reached", "coll.", "stuck", "t/out", "margin", "path med", "path p95", "min clear", "step ns"
-        ));
-        for r in &rows {
-            let s = &r.summary;
-            text.push_str(&format!(
-                "{:<36} {:>7.1}% {:>6} {:>6} {:>6} {:>7} {:>9.4} {:>9.4} {:>10.4} {:>8.0}\n",
-                r.label,
-                100.0 * s.success_rate,
-                s.collisions,
-                s.stuck,
-                s.timeouts,
-                s.margin_runs,
-                s.path_length_m.median,
-                s.path_length_m.p95,
-                s.min_clearance_m.min,
-                s.controller_step_ns.median
-            ));
-        }
+        text.push_str(&hybridnav::experiments::ablation::to_text(&rows));
         emit(&text)?;
     }
     Ok(ExitCode::SUCCESS)

@@ -93,27 +93,55 @@ pub fn run_ablation(
         .collect()
 }
 
+const HEADERS: [&str; 9] = [
+    "row",
+    "reached",
+    "collisions",
+    "stuck",
+    "timeouts",
+    "margin runs",
+    "path median / p95 [m]",
+    "min clearance [m]",
+    "step median [ns]",
+];
+
+/// One row's cells, in the order of [`HEADERS`].
+fn cells(r: &AblationRow) -> [String; 9] {
+    let s = &r.summary;
+    [
+        r.label.clone(),
+        format!("{} ({:.1} %)", s.reached, 100.0 * s.success_rate),
+        s.collisions.to_string(),
+        s.stuck.to_string(),
+        s.timeouts.to_string(),
+        s.margin_runs.to_string(),
+        format!("{:.4} / {:.4}", s.path_length_m.median, s.path_length_m.p95),
+        format!("{:.4}", s.min_clearance_m.min),
+        format!("{:.0}", s.controller_step_ns.median),
+    ]
+}
+
 /// The rows as a Markdown table (what the README shows).
 pub fn to_markdown(rows: &[AblationRow]) -> String {
-    let mut text = String::from(
-        "| row | reached | collisions | stuck | timeouts | margin runs | path median / p95 [m] | min clearance [m] | step median [ns] |\n|---|---|---|---|---|---|---|---|---|\n",
-    );
+    let mut text = format!("| {} |\n|{}\n", HEADERS.join(" | "), "---|".repeat(HEADERS.len()));
     for r in rows {
-        let s = &r.summary;
-        text.push_str(&format!(
-            "| {} | {} ({:.1} %) | {} | {} | {} | {} | {:.4} / {:.4} | {:.4} | {:.0} |\n",
-            r.label,
-            s.reached,
-            100.0 * s.success_rate,
-            s.collisions,
-            s.stuck,
-            s.timeouts,
-            s.margin_runs,
-            s.path_length_m.median,
-            s.path_length_m.p95,
-            s.min_clearance_m.min,
-            s.controller_step_ns.median,
-        ));
+        text.push_str(&format!("| {} |\n", cells(r).join(" | ")));
+    }
+    text
+}
+
+/// The rows as an aligned plain-text table.
+pub fn to_text(rows: &[AblationRow]) -> String {
+    let table: Vec<[String; 9]> = rows.iter().map(cells).collect();
+    let width = |k: usize| table.iter().map(|c| c[k].chars().count()).chain([HEADERS[k].len()]).max().unwrap_or(0);
+    let widths: Vec<usize> = (0..HEADERS.len()).map(width).collect();
+    let line = |cells: &[String]| {
+        let padded: Vec<String> = cells.iter().zip(&widths).map(|(c, &w)| format!("{c:<w$}")).collect();
+        format!("{}\n", padded.join("  ").trim_end())
+    };
+    let mut text = line(&HEADERS.map(str::to_owned));
+    for c in &table {
+        text.push_str(&line(c));
     }
     text
 }
