@@ -74,6 +74,16 @@ pub enum LoadError {
         /// The OS error.
         error: std::io::Error,
     },
+    /// A file larger than the tool reads.
+    #[error("{path}: {bytes} bytes: files over {max} bytes are not read")]
+    TooLarge {
+        /// The file.
+        path: String,
+        /// Its size.
+        bytes: u64,
+        /// The limit.
+        max: u64,
+    },
     /// RON syntax, a missing or unknown field, a wrong type or an out-of-range number.
     #[error("{origin}:{line}:{column}: {message}")]
     Syntax {
@@ -104,10 +114,27 @@ pub enum LoadError {
     },
 }
 
+/// The largest map or config file read \[bytes\]: 64 MiB holds the most obstacles a map may
+/// have ([`crate::scenario::map::MAX_OBSTACLES`]) at about 60 bytes each.
+pub const MAX_FILE_BYTES: u64 = 64 << 20;
+
 /// Reads a file as UTF-8 text; binary content is a [`LoadError::Syntax`] at the first bad byte.
+/// A file over [`MAX_FILE_BYTES`] is refused before any of it is read.
 pub fn read_text(path: &std::path::Path) -> Result<String, LoadError> {
+    use std::io::Read;
     let origin = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|error| LoadError::Io { path: origin.clone(), error })?;
+    let io = |error| LoadError::Io { path: origin.clone(), error };
+    let file = std::fs::File::open(path).map_err(io)?;
+    let size = file.metadata().map_err(io)?.len();
+    if size > MAX_FILE_BYTES {
+        return Err(LoadError::TooLarge { path: origin, bytes: size, max: MAX_FILE_BYTES });
+    }
+    let mut bytes = Vec::with_capacity(size as usize);
+    // `take` bounds the read even if the file grows after the size check.
+    file.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes).map_err(io)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(LoadError::TooLarge { path: origin, bytes: bytes.len() as u64, max: MAX_FILE_BYTES });
+    }
     String::from_utf8(bytes).map_err(|e| {
         let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let line = valid.iter().filter(|&&b| b == b'\n').count() + 1;

@@ -155,3 +155,37 @@ fn attraction_saturates_keeping_curvature() {
     assert!(a.right.abs().max(a.left.abs()) <= 0.1 + 1e-12);
     assert!((a.right / a.left - b.right / b.left).abs() < 1e-9, "curvature changed: {a:?} vs {b:?}");
 }
+
+fn accepted_sigma() -> impl proptest::strategy::Strategy<Value = f64> {
+    use proptest::prelude::*;
+    (-6.0f64..6.0).prop_map(|e| 10f64.powf(e))
+}
+
+proptest::proptest! {
+    #![proptest_config(crate::common::proptest_config(256))]
+
+    /// Over the whole accepted range of set widths (σ from 1e-6 to 1e6, both t-norms), every
+    /// input gives finite wheel speeds within the consequents' range: no NaN from ∞·0 in the
+    /// one-exp form, no 0/0 where every membership underflows.
+    #[test]
+    fn inference_is_finite_over_every_accepted_set_width(
+        sigma_d in accepted_sigma(),
+        sigma_phi in accepted_sigma(),
+        min in proptest::bool::ANY,
+        d in -1.0f64..2.0,
+        phi in -4.0f64..4.0,
+    ) {
+        let mut config = Config::default();
+        config.fuzzy.distance_sigma = sigma_d;
+        config.fuzzy.angle_sigma = sigma_phi;
+        if min {
+            config.fuzzy.t_norm = TNorm::Min;
+        }
+        config.validate().expect("accepted");
+        let out = inference(&config).evaluate(d, phi);
+        let top = config.robot.nav_speed;
+        for v in [out.right, out.left] {
+            proptest::prop_assert!(v.is_finite() && (-1e-12..=top + 1e-12).contains(&v), "σ = ({sigma_d}, {sigma_phi}): {out:?}");
+        }
+    }
+}

@@ -154,3 +154,162 @@ proptest! {
         }
     }
 }
+
+/// `bench` with a config whose goal tolerance ends every run at once still times something
+/// and prints finite numbers (it indexed an empty replay before).
+#[test]
+fn bench_with_a_goal_tolerance_wider_than_the_scene_runs_cleanly() {
+    let file = map_path("../tests/hostile/config-extreme-wide-goal-tolerance.ron");
+    let out = hybridnav(&["bench", "--json", "--config", file.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    for (key, value) in v.as_object().expect("object") {
+        assert!(value.as_f64().is_some_and(f64::is_finite), "{key} = {value}");
+    }
+}
+
+/// Counts a user can type that no machine could hold are refused with exit 2, before any
+/// allocation: obstacles beyond what the area can pack, maps beyond one process, sweep
+/// products beyond usize.
+#[test]
+fn huge_counts_are_refused_before_anything_is_allocated() {
+    for (args, needle) in [
+        (vec!["gen", "--seed", "1", "--obstacles", "100000000000000"], "too crowded"),
+        (vec!["stress", "--maps", "100000000000000"], "--shard"),
+        (vec!["stress", "--maps", "10", "--obstacles", "18446744073709551615"], "too crowded"),
+        (vec!["sweep", "--param", "wheel-noise", "--levels", "0,0.1", "--maps", "18446744073709551615"], "--maps"),
+        (vec!["ablate", "--maps", "999999999999"], "--maps"),
+    ] {
+        let out = hybridnav(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(needle) && !stderr.contains("panicked"), "{args:?}: {stderr}");
+    }
+}
+
+/// A map file of a gigabyte is refused without being read (a sparse file: no disk is used),
+/// and a map with more `radius` keys than the obstacle cap is refused before it is parsed.
+#[test]
+fn oversized_map_files_are_refused_unread() {
+    let huge = scratch("map-huge.ron");
+    std::fs::File::create(&huge).unwrap().set_len(1 << 30).unwrap();
+    let out = hybridnav(&["check", huge.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("map-huge.ron") && stderr.contains("bytes"), "{stderr}");
+    std::fs::remove_file(&huge).unwrap();
+    let many = format!(
+        "(start: (x: 0.0, y: 0.0, heading: 0.0), target: (x: 1.0, y: 1.0), obstacles: [{}])",
+        "radius ".repeat(1_000_001)
+    );
+    let err = Map::from_ron_str(&many, "many.ron", 0.035).expect_err("too many obstacles");
+    assert!(err.to_string().contains("at most 1000000"), "{err}");
+}
+
+/// `run --trace` writes the trace while the run goes: on a config that allows 10¹⁰ steps the
+/// file grows while the process runs (it was kept in memory until the end before).
+#[test]
+fn the_trace_streams_to_its_file_during_a_long_run() {
+    let config = scratch("config-long.ron");
+    std::fs::write(&config, "(plant: (time_step: 0.00001), episode: (time_limit: 100000.0, stuck_window: 100000.0))")
+        .unwrap();
+    let map = scratch("map-far.ron");
+    std::fs::write(&map, "(start: (x: 0.0, y: 0.0, heading: 0.0), target: (x: 1000.0, y: 0.0), obstacles: [])")
+        .unwrap();
+    let trace = scratch("long.csv");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hybridnav"))
+        .args(["run", map.to_str().unwrap(), "--config", config.to_str().unwrap(), "--trace", trace.to_str().unwrap()])
+        .spawn()
+        .expect("starts");
+    let mut grown = 0;
+    for _ in 0..600 {
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        grown = std::fs::metadata(&trace).map_or(0, |m| m.len());
+        if grown > 4 << 20 {
+            break;
+        }
+    }
+    let still_running = child.try_wait().expect("status").is_none();
+    let _ = child.kill();
+    let _ = child.wait();
+    let _ = std::fs::remove_file(&trace);
+    assert!(still_running, "the run ended early");
+    assert!(grown > 4 << 20, "the trace did not grow while the run went ({grown} bytes)");
+}
+
+/// One obstacle of radius 10⁵ m among 20 000 small ones: the map loads, its clusters are
+/// right, and a run ends cleanly; the grid keeps the outsized disc out of its cells, so a query
+/// among the small ones visits a handful of discs, not all of them.
+#[test]
+fn an_outsized_obstacle_among_small_ones_keeps_queries_local() {
+    use hybridnav::controller::{SpatialGrid, overlap_components};
+    let mut map = hybridnav::experiments::bench::fixtures::scene(20_000, 3);
+    map.obstacles.push(hybridnav::scenario::Obstacle::new(-1.0e5 - 1.0, 0.5, 1.0e5));
+    let centres: Vec<_> = map.obstacles.iter().map(|o| o.centre()).collect();
+    let reaches: Vec<f64> = map.obstacles.iter().map(|o| 2.0 * (o.radius + 0.045)).collect();
+    let grid = SpatialGrid::new(&centres, &reaches);
+    assert_eq!(grid.always().collect::<Vec<_>>(), vec![20_000], "the outsized disc is listed apart");
+    let mut visited = 0;
+    grid.for_each_near(map.obstacles[100].centre(), |_| visited += 1);
+    assert!(visited < 100, "a query among small discs visited {visited}");
+    let radii: Vec<f64> = map.obstacles.iter().map(|o| o.radius + 0.045).collect();
+    let clusters = overlap_components(&centres, &radii);
+    for (i, o) in map.obstacles.iter().enumerate().take(20_000) {
+        let touches_big = o.x - o.radius - 0.045 < -1.0 + 0.045;
+        if touches_big {
+            assert_eq!(clusters[i], clusters[20_000], "obstacle {i} overlaps the big one");
+        }
+    }
+    let file = scratch("map-outsized.ron");
+    std::fs::write(&file, map.to_ron_string().unwrap()).unwrap();
+    check_file(&file, None);
+}
+
+/// A batch without obstacles has an infinite clearance: its report writes it as `null` and
+/// `merge` reads its own output back.
+#[test]
+fn a_batch_without_obstacles_merges_its_own_report() {
+    let out = hybridnav(&["stress", "--maps", "3", "--obstacles", "0", "--json", "--shard", "0/1"]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let report = scratch("no-obstacles.json");
+    std::fs::write(&report, &out.stdout).unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(v["episodes"][0]["min_clearance_m"].is_null());
+    let merged = hybridnav(&["merge", report.to_str().unwrap(), "--json"]);
+    assert_eq!(merged.status.code(), Some(0), "{}", String::from_utf8_lossy(&merged.stderr));
+    let m: serde_json::Value = serde_json::from_slice(&merged.stdout).unwrap();
+    assert_eq!(m["reached"], 3);
+}
+
+/// A plant that jumps from the start to the target in one step, through an obstacle.
+struct Teleport(hybridnav::math::Pose, hybridnav::math::Pose);
+
+impl hybridnav::sim::Plant for Teleport {
+    fn pose(&self) -> hybridnav::math::Pose {
+        self.0
+    }
+    fn step(&mut self, _: hybridnav::paper::robot::WheelSpeeds) {
+        self.0 = self.1;
+    }
+    fn time_step(&self) -> f64 {
+        0.01
+    }
+}
+
+/// A step that passes through an obstacle and ends on the target ends the run as a collision,
+/// never as `reached` with verdict `collision` (the goal was checked first before).
+#[test]
+fn a_step_through_an_obstacle_onto_the_target_is_a_collision() {
+    use hybridnav::math::Pose;
+    let map = Map {
+        name: None,
+        start: Pose::new(0.0, 0.0, 0.0),
+        target: hybridnav::scenario::Point { x: 0.3, y: 0.0 },
+        obstacles: vec![hybridnav::scenario::Obstacle::new(0.15, 0.0, 0.02)],
+    };
+    let settings = hybridnav::sim::RunSettings::new(Config::default(), None, hybridnav::ControllerKind::Fuzzy);
+    let mut plant = Teleport(map.start, Pose::new(0.3, 0.0, 0.0));
+    let r = hybridnav::sim::run_loop(&mut plant, &map, &settings, |_| {});
+    assert_eq!(r.verdict(), hybridnav::sim::Verdict::Collision);
+    assert_eq!(r.outcome, hybridnav::sim::Outcome::Collision, "{r:?}");
+}

@@ -71,6 +71,35 @@ pub(crate) struct MapSetArgs {
     jobs: Option<usize>,
 }
 
+/// The most maps one process runs: each is generated before the batch starts (about 1 KB
+/// apiece), so a larger batch is run as shards (`--shard I/N`).
+const MAX_MAPS_PER_PROCESS: usize = 1_000_000;
+
+/// The most episodes one `sweep` or `ablate` runs (maps × rows).
+const MAX_EPISODES: usize = 100_000_000;
+
+/// Refuses a batch this process could not hold: `maps` in all, `owned` of them here.
+fn check_batch_size(maps: usize, owned: usize) -> Result<()> {
+    if maps == 0 {
+        bail!("--maps must be at least 1");
+    }
+    if owned > MAX_MAPS_PER_PROCESS {
+        bail!(
+            "--maps {maps}: this process would run {owned} maps, at most {MAX_MAPS_PER_PROCESS} fit; split the batch with --shard I/N"
+        );
+    }
+    Ok(())
+}
+
+/// Refuses `maps` × `rows` episodes beyond [`MAX_EPISODES`] (or beyond `usize`).
+fn check_episode_count(maps: usize, rows: usize) -> Result<()> {
+    check_batch_size(maps, maps)?;
+    match maps.checked_mul(rows) {
+        Some(n) if n <= MAX_EPISODES => Ok(()),
+        _ => bail!("{maps} maps × {rows} rows is more than the {MAX_EPISODES} episodes one run holds"),
+    }
+}
+
 impl MapSetArgs {
     /// The worker pool of `--jobs` threads.
     fn pool(&self) -> Result<rayon::ThreadPool> {
@@ -147,10 +176,8 @@ fn resolve_shard(args: &StressArgs) -> Result<Shard> {
 
 pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
     let config = args.disturbance.apply(args.set.config.load()?)?;
-    if args.maps == 0 {
-        bail!("--maps must be at least 1");
-    }
     let shard = resolve_shard(&args)?;
+    check_batch_size(args.maps, shard.owned_of(args.maps))?;
     let pool = args.set.pool()?;
     let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
     let rule =
@@ -261,9 +288,7 @@ pub(crate) struct SweepArgs {
 
 pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
     let config = args.set.config.load()?;
-    if args.maps == 0 {
-        bail!("--maps must be at least 1");
-    }
+    check_episode_count(args.maps, args.levels.len().saturating_mul(args.trackers.len()))?;
     let param = args.param;
     for &level in &args.levels {
         param
@@ -329,9 +354,7 @@ struct AblationOutput<'a> {
 pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
     use hybridnav::experiments::ablation::{ladder, run_ablation, to_markdown};
     let mut config = args.disturbance.apply(args.set.config.load()?)?;
-    if args.maps == 0 {
-        bail!("--maps must be at least 1");
-    }
+    check_episode_count(args.maps, hybridnav::experiments::ablation::ladder(&config).len())?;
     if let Some(rule) = args.selection {
         config.selection.rule = rule.into();
     }

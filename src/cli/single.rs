@@ -1,7 +1,10 @@
 //! `run`, `check` and `surface`: one map, or the fuzzy controller alone.
 
 use super::{ConfigArg, Controller, DisturbanceArgs, Selection, emit, map_label, write_file};
-use anyhow::Result;
+use anyhow::{Context, Result};
+
+/// The most steps a plot draws (the run's steps evenly thinned to this).
+const PLOT_STEPS: usize = 100_000;
 use clap::Args;
 use hybridnav::Map;
 use hybridnav::output::report::RunReport;
@@ -65,15 +68,32 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
     let map = Map::load(&args.map, config.robot.body_radius)?;
     let mut settings = RunSettings::new(config, args.selection.map(Into::into), args.controller.into());
     settings.noise_seed = args.noise_seed;
-    let keep = args.trace.is_some() || args.plot.is_some();
+    // The trace streams to its file; the plot keeps at most 100 000 evenly spaced steps.
+    let mut trace = match &args.trace {
+        Some(path) => {
+            let file = std::fs::File::create(path).with_context(|| format!("{}: cannot write", path.display()))?;
+            Some(hybridnav::output::trace::TraceWriter::new(std::io::BufWriter::new(file)))
+        }
+        None => None,
+    };
+    let c = &settings.config;
+    let max_steps = (c.episode.time_limit / c.plant.time_step).ceil();
+    let stride = ((max_steps / PLOT_STEPS as f64).ceil() as usize).max(1);
     let mut records: Vec<StepRecord> = Vec::new();
+    let mut step = 0usize;
     let result = run_map(&map, &settings, |r| {
-        if keep {
+        if let Some(t) = trace.as_mut() {
+            t.write(r);
+        }
+        if args.plot.is_some() && step.is_multiple_of(stride) {
             records.push(*r);
         }
+        step += 1;
     });
+    if let (Some(t), Some(path)) = (trace, &args.trace) {
+        t.finish().with_context(|| format!("{}: cannot write", path.display()))?;
+    }
     let label = map_label(&map, &args.map);
-    let c = &settings.config;
     let report = RunReport::new(
         &label,
         args.config.preset_label(),
@@ -81,11 +101,6 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
         settings.controller.label(),
         &result,
     );
-    if let Some(path) = &args.trace {
-        let mut csv = Vec::new();
-        hybridnav::output::trace::write_trace(&mut csv, &records)?;
-        write_file(path, &csv)?;
-    }
     if let Some(path) = &args.plot {
         let title =
             format!("{label}: {} / {} — {}, {}", report.controller, report.selection, report.outcome, report.verdict);

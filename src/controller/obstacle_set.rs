@@ -35,7 +35,9 @@ impl ObstacleSet {
         let convergence_radii: Vec<Real> =
             map.obstacles.iter().map(|o| x.rc_shrink.convergence_radius(o, rr, delta, target)).collect();
         let detection_margin = x.detection_margin.value();
-        let reach = convergence_radii.iter().fold(0.0, |m: Real, &r| m.max(r)) + detection_margin;
+        // 2·(Rc + ξ): the walk along (l) samples every cell side, so an obstacle D ≤ Rc from
+        // (l) lies within Rc + cell/2 ≤ cell of a sample.
+        let reaches: Vec<Real> = convergence_radii.iter().map(|rc| 2.0 * (rc + detection_margin)).collect();
         let centres: Vec<Vec2> = map.obstacles.iter().map(Obstacle::centre).collect();
         let safety = x.safety_filter.enabled.then(|| {
             let f = &x.safety_filter;
@@ -43,7 +45,7 @@ impl ObstacleSet {
             SafetyFilter::new(&map.obstacles, rr, f.floor, f.rate, wheel_base, top_speed)
         });
         Self {
-            grid: SpatialGrid::new(&centres, 2.0 * reach),
+            grid: SpatialGrid::new(&centres, &reaches),
             clusters: overlap_components(&centres, &convergence_radii),
             obstacles: map.obstacles.clone(),
             convergence_radii,
@@ -158,21 +160,28 @@ impl ObstacleSet {
         }
     }
 
-    /// `Proposed`: walk (l) from the robot in steps of one grid cell, testing the obstacles around
-    /// each sample, and stop three cells past the best projection found.
+    /// `Proposed`: the outsized obstacles once, then walk the part of (l) inside the grid's
+    /// box from the robot in steps of one cell, testing the obstacles around each sample, and
+    /// stop three cells past the best projection found. The walk is bounded by the box's
+    /// diagonal in cells, however far the target.
     fn nearest_on_segment(&self, robot: Vec2, target: Vec2) -> Option<Annoyance> {
+        let mut best: Option<Annoyance> = None;
+        for i in self.grid.always() {
+            self.consider(SelectionRule::Proposed, robot, target, i, &mut best);
+        }
         let seg = target - robot;
         let length = seg.norm();
+        let Some((enter, leave)) = clip_to_box(robot, seg, self.grid.bounds()) else { return best };
         let h = self.grid.cell();
-        let samples = (length / h).ceil() as usize + 1;
-        let mut best: Option<Annoyance> = None;
+        let (first, last) = (enter * length, leave * length);
+        let samples = ((last - first) / h).ceil() as usize + 1;
         for k in 0..=samples {
-            let s = (k as Real * h).min(length);
+            let s = (first + k as Real * h).min(last);
             if best.is_some_and(|b| s > b.along * length + 3.0 * h) {
                 break;
             }
             let p = if length > 0.0 { robot + seg * (s / length) } else { robot };
-            self.grid.for_each_near(p, |i| self.consider(SelectionRule::Proposed, robot, target, i, &mut best));
+            self.grid.for_each_in_cells(p, |i| self.consider(SelectionRule::Proposed, robot, target, i, &mut best));
         }
         best
     }
@@ -198,4 +207,26 @@ impl ObstacleSet {
             SelectionRule::Standard => self.nearest_around_robot(robot, target),
         }
     }
+}
+
+/// The parameter range [t0, t1] ⊂ [0, 1] of the segment `start + t·seg` inside the box
+/// (lo, hi), or `None` when it misses the box (Liang–Barsky).
+fn clip_to_box(start: Vec2, seg: Vec2, (lo, hi): (Vec2, Vec2)) -> Option<(Real, Real)> {
+    let (mut t0, mut t1) = (0.0, 1.0);
+    for (p, d, min, max) in [(start.x, seg.x, lo.x, hi.x), (start.y, seg.y, lo.y, hi.y)] {
+        if d == 0.0 {
+            if p < min || p > max {
+                return None;
+            }
+            continue;
+        }
+        let (a, b) = ((min - p) / d, (max - p) / d);
+        let (near, far) = if a < b { (a, b) } else { (b, a) };
+        t0 = Real::max(t0, near);
+        t1 = Real::min(t1, far);
+        if t0 > t1 {
+            return None;
+        }
+    }
+    Some((t0, t1))
 }

@@ -1,10 +1,12 @@
 //! A uniform grid over static discs, built once per map, queried without allocation: the
-//! index that keeps action selection's cost flat as the obstacle count grows.
+//! index that keeps action selection's cost flat as the obstacle count grows, whatever the
+//! spread of the discs' sizes.
 
 use crate::math::{Real, Vec2};
 
-/// Cells of side `cell` over the discs' bounding box, each listing the discs whose centre
-/// falls in it (compressed rows: `starts[c]..starts[c + 1]` indexes `items`).
+/// Cells of side `cell` over the gridded items' bounding box, each listing the items whose
+/// centre falls in it (compressed rows: `starts[c]..starts[c + 1]` indexes `items`), plus the
+/// few items whose reach is far larger than the rest, which every query visits.
 #[derive(Debug, Clone)]
 pub struct SpatialGrid {
     origin: Vec2,
@@ -13,26 +15,42 @@ pub struct SpatialGrid {
     ny: usize,
     starts: Vec<u32>,
     items: Vec<u32>,
+    always: Vec<u32>,
 }
 
-/// Most cells per disc: bounds memory for sparse, spread-out maps.
+/// Most cells per item: bounds memory for sparse, spread-out maps.
 const MAX_CELLS_PER_ITEM: usize = 4;
 
+/// Most items kept out of the grid because their reach dwarfs the others'.
+const MAX_ALWAYS: usize = 64;
+
+/// An item's reach counts as outsized beyond this many times the median reach.
+const OUTSIZED: Real = 4.0;
+
 impl SpatialGrid {
-    /// A grid over `centres` with cells of at least `min_cell` (grown if the box would need
-    /// more than 4 cells per centre).
-    pub fn new(centres: &[Vec2], min_cell: Real) -> Self {
+    /// A grid over items at `centres` that must be found within `reaches[i]` of a query point.
+    ///
+    /// # Behavior
+    /// Up to 64 items whose reach exceeds 4× the median go to a list every query visits; the
+    /// cell side is the largest remaining reach (at least 1e-9 m), grown until the box needs at
+    /// most 4 cells per item. So one obstacle of radius 10⁵ m among small ones neither makes
+    /// the cells huge nor puts every item in one cell.
+    pub fn new(centres: &[Vec2], reaches: &[Real]) -> Self {
+        debug_assert_eq!(centres.len(), reaches.len());
+        let always = outsized(reaches);
+        let gridded: Vec<usize> = (0..centres.len()).filter(|i| !always.contains(&(*i as u32))).collect();
         let (mut lo, mut hi) = (Vec2::repeat(Real::INFINITY), Vec2::repeat(Real::NEG_INFINITY));
-        for c in centres {
-            lo = lo.inf(c);
-            hi = hi.sup(c);
+        for &i in &gridded {
+            lo = lo.inf(&centres[i]);
+            hi = hi.sup(&centres[i]);
         }
-        if centres.is_empty() {
+        if gridded.is_empty() {
             (lo, hi) = (Vec2::zeros(), Vec2::zeros());
         }
         let span = hi - lo;
-        let mut cell = min_cell.max(1e-9);
-        let budget = (MAX_CELLS_PER_ITEM * centres.len()).max(1) as Real;
+        let reach = gridded.iter().map(|&i| reaches[i]).fold(0.0, Real::max);
+        let mut cell = reach.max(1e-9);
+        let budget = (MAX_CELLS_PER_ITEM * gridded.len()).max(1) as Real;
         let cells_for = |cell: Real| ((span.x / cell).floor() + 1.0) * ((span.y / cell).floor() + 1.0);
         if cells_for(cell) > budget {
             cell = cell.max((span.x * span.y / budget).sqrt());
@@ -42,8 +60,9 @@ impl SpatialGrid {
         }
         let nx = (span.x / cell).floor() as usize + 1;
         let ny = (span.y / cell).floor() as usize + 1;
-        let mut grid = Self { origin: lo, cell, nx, ny, starts: vec![0; nx * ny + 1], items: vec![0; centres.len()] };
-        let cell_of: Vec<usize> = centres.iter().map(|c| grid.cell_index(grid.coords(*c))).collect();
+        let mut grid =
+            Self { origin: lo, cell, nx, ny, starts: vec![0; nx * ny + 1], items: vec![0; gridded.len()], always };
+        let cell_of: Vec<usize> = gridded.iter().map(|&i| grid.cell_index(grid.coords(centres[i]))).collect();
         for &c in &cell_of {
             grid.starts[c + 1] += 1;
         }
@@ -51,7 +70,7 @@ impl SpatialGrid {
             grid.starts[c + 1] += grid.starts[c];
         }
         let mut fill = grid.starts.clone();
-        for (i, &c) in cell_of.iter().enumerate() {
+        for (&i, &c) in gridded.iter().zip(&cell_of) {
             grid.items[fill[c] as usize] = i as u32;
             fill[c] += 1;
         }
@@ -63,9 +82,22 @@ impl SpatialGrid {
         self.cell
     }
 
+    /// The outsized items every query visits.
+    pub fn always(&self) -> impl Iterator<Item = usize> + '_ {
+        self.always.iter().map(|&i| i as usize)
+    }
+
+    /// The gridded items' box, grown by one cell on every side: no gridded item lies within one
+    /// cell side of a point outside it.
+    pub fn bounds(&self) -> (Vec2, Vec2) {
+        let far = self.origin + Vec2::new(self.nx as Real, self.ny as Real) * self.cell;
+        (self.origin - Vec2::repeat(self.cell), far + Vec2::repeat(self.cell))
+    }
+
     #[inline]
     fn coords(&self, p: Vec2) -> (i64, i64) {
         let q = (p - self.origin) / self.cell;
+        // Saturating casts: a point 10¹² cells away is simply outside.
         (q.x.floor() as i64, q.y.floor() as i64)
     }
 
@@ -74,11 +106,15 @@ impl SpatialGrid {
         iy as usize * self.nx + ix as usize
     }
 
-    /// Calls `visit` with every disc index whose centre lies in the 3×3 cells around `p`.
-    /// Every disc within one cell side of `p` is visited (some farther ones too).
+    /// Calls `visit` with every gridded item whose centre lies in the 3×3 cells around `p`:
+    /// every gridded item within one cell side of `p` (some farther ones too). Not the outsized
+    /// ones: see [`SpatialGrid::always`].
     #[inline]
-    pub fn for_each_near(&self, p: Vec2, mut visit: impl FnMut(usize)) {
+    pub fn for_each_in_cells(&self, p: Vec2, mut visit: impl FnMut(usize)) {
         let (cx, cy) = self.coords(p);
+        if cx < -1 || cy < -1 || cx > self.nx as i64 || cy > self.ny as i64 {
+            return;
+        }
         for iy in (cy - 1).max(0)..=(cy + 1).min(self.ny as i64 - 1) {
             for ix in (cx - 1).max(0)..=(cx + 1).min(self.nx as i64 - 1) {
                 let c = self.cell_index((ix, iy));
@@ -88,4 +124,30 @@ impl SpatialGrid {
             }
         }
     }
+
+    /// Calls `visit` with every item within its reach of `p` (and some others): the gridded
+    /// items of the 3×3 cells around `p`, then the outsized ones.
+    #[inline]
+    pub fn for_each_near(&self, p: Vec2, mut visit: impl FnMut(usize)) {
+        self.for_each_in_cells(p, &mut visit);
+        for &i in &self.always {
+            visit(i as usize);
+        }
+    }
+}
+
+/// The indices of up to [`MAX_ALWAYS`] items whose reach exceeds [`OUTSIZED`] × the median,
+/// largest first (ties by index, so the choice is deterministic).
+fn outsized(reaches: &[Real]) -> Vec<u32> {
+    if reaches.len() < 8 {
+        return Vec::new();
+    }
+    let mut sorted: Vec<Real> = reaches.to_vec();
+    sorted.sort_by(Real::total_cmp);
+    let median = sorted[sorted.len() / 2];
+    let mut big: Vec<u32> = (0..reaches.len() as u32).filter(|&i| reaches[i as usize] > OUTSIZED * median).collect();
+    big.sort_by(|&a, &b| reaches[b as usize].total_cmp(&reaches[a as usize]).then(a.cmp(&b)));
+    big.truncate(MAX_ALWAYS);
+    big.sort_unstable();
+    big
 }

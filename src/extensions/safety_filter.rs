@@ -65,10 +65,17 @@ impl SafetyFilter {
         wheel_base: Real,
         top_speed: Real,
     ) -> Self {
-        let largest = bodies.iter().map(|o| o.radius).fold(0.0, Real::max);
-        let reach = body_radius + largest + floor + top_speed / rate;
+        // Beyond Rr + Ro + ε + v_max/α an obstacle cannot bind the limit (α·(c − ε) ≥ v_max).
+        let reaches: Vec<Real> = bodies.iter().map(|o| body_radius + o.radius + floor + top_speed / rate).collect();
         let centres: Vec<Vec2> = bodies.iter().map(Obstacle::centre).collect();
-        Self { grid: SpatialGrid::new(&centres, reach), bodies: bodies.to_vec(), body_radius, floor, rate, wheel_base }
+        Self {
+            grid: SpatialGrid::new(&centres, &reaches),
+            bodies: bodies.to_vec(),
+            body_radius,
+            floor,
+            rate,
+            wheel_base,
+        }
     }
 
     /// The wheel command for the robot at `position` facing `heading` (unit vector), its

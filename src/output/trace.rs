@@ -11,6 +11,45 @@ pub const TRACE_HEADER: &str =
 pub fn write_trace(out: &mut impl Write, records: &[StepRecord]) -> std::io::Result<()> {
     writeln!(out, "{TRACE_HEADER}")?;
     for r in records {
+        write_row(out, r)?;
+    }
+    Ok(())
+}
+
+/// A trace written while the run goes: the header at once, a row per step, so that a run of
+/// 10¹⁰ steps streams to disk instead of filling memory. The first I/O error is kept and
+/// reported by [`TraceWriter::finish`]; rows after it are dropped.
+pub struct TraceWriter<W: Write> {
+    out: W,
+    error: Option<std::io::Error>,
+}
+
+impl<W: Write> TraceWriter<W> {
+    /// Writes the header to `out`.
+    pub fn new(mut out: W) -> Self {
+        let error = writeln!(out, "{TRACE_HEADER}").err();
+        Self { out, error }
+    }
+
+    /// Appends one step.
+    pub fn write(&mut self, record: &StepRecord) {
+        if self.error.is_none() {
+            self.error = write_row(&mut self.out, record).err();
+        }
+    }
+
+    /// Flushes, and returns the first error met.
+    pub fn finish(mut self) -> std::io::Result<()> {
+        match self.error.take() {
+            Some(e) => Err(e),
+            None => self.out.flush(),
+        }
+    }
+}
+
+/// One CSV row.
+fn write_row(out: &mut impl Write, r: &StepRecord) -> std::io::Result<()> {
+    {
         let c = &r.control;
         let obstacle = c.obstacle.map_or(String::new(), |i| i.to_string());
         let direction = c.direction.map_or("", |d| d.label());

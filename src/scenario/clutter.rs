@@ -91,6 +91,26 @@ fn uniform(rng: &mut ChaCha8Rng, lo: Real, hi: Real) -> Real {
 /// Attempts per obstacle before the area is declared crowded.
 const ATTEMPTS_PER_OBSTACLE: usize = 2_000;
 
+/// Consecutive rejected candidates after which the area is declared crowded.
+const CONSECUTIVE_REJECTIONS: usize = 50_000;
+
+/// Densest packing of equal discs in the plane, π/(2√3).
+const PACKING_DENSITY: Real = 0.9069;
+
+impl ClutterSpec {
+    /// An upper bound on the obstacles the area can hold under the density's rule: discs of
+    /// the smallest kept-apart radius packed at the densest possible packing.
+    pub fn capacity(&self) -> usize {
+        let apart = match self.density {
+            Density::Sparse => self.min_radius + self.body_radius + self.safety_margin,
+            Density::Dense => self.min_radius,
+        };
+        let side = self.side + 2.0 * apart;
+        let bound = PACKING_DENSITY * side * side / (std::f64::consts::PI * apart * apart);
+        if bound.is_finite() { bound.min(usize::MAX as Real / 2.0) as usize } else { usize::MAX / 2 }
+    }
+}
+
 /// Generates the map of `seed`: start near (0.1, 0.1)·side with a random heading, target near
 /// (0.9, 0.9)·side, obstacles placed by rejection sampling under the density's rule.
 pub fn generate(seed: u64, spec: &ClutterSpec) -> Result<Map, CrowdedError> {
@@ -104,23 +124,25 @@ pub fn generate(seed: u64, spec: &ClutterSpec) -> Result<Map, CrowdedError> {
     let target = Point { x: uniform(&mut rng, 0.85, 0.95) * s, y: uniform(&mut rng, 0.85, 0.95) * s };
     let (p_start, p_target) = (start.position(), target.to_vec());
     let (rr, delta) = (spec.body_radius, spec.safety_margin);
+    let crowded = |placed: usize| CrowdedError { placed, wanted: spec.obstacles, density: spec.density.label(), seed };
+    if spec.obstacles > spec.capacity() {
+        return Err(crowded(0));
+    }
     let mut obstacles: Vec<Obstacle> = Vec::with_capacity(spec.obstacles);
-    let mut attempts = 0;
+    let (mut attempts, mut rejected) = (0usize, 0usize);
     while obstacles.len() < spec.obstacles {
         attempts += 1;
-        if attempts > ATTEMPTS_PER_OBSTACLE * spec.obstacles.max(1) {
-            return Err(CrowdedError {
-                placed: obstacles.len(),
-                wanted: spec.obstacles,
-                density: spec.density.label(),
-                seed,
-            });
+        if attempts > ATTEMPTS_PER_OBSTACLE.saturating_mul(spec.obstacles.max(1)) || rejected > CONSECUTIVE_REJECTIONS {
+            return Err(crowded(obstacles.len()));
         }
         let radius = uniform(&mut rng, spec.min_radius, spec.max_radius);
         let centre = Vec2::new(uniform(&mut rng, 0.0, s), uniform(&mut rng, 0.0, s));
         let candidate = Obstacle::new(centre.x, centre.y, radius);
         if fits(&candidate, &obstacles, p_start, p_target, rr, delta, spec.density) {
             obstacles.push(candidate);
+            rejected = 0;
+        } else {
+            rejected += 1;
         }
     }
     Ok(Map { name: Some(format!("clutter-{}-{}", spec.density.label(), seed)), start, target, obstacles })

@@ -110,8 +110,14 @@ impl Map {
         Ok(())
     }
 
-    /// Parses RON text (`origin` names the file in messages) and validates it.
+    /// Parses RON text (`origin` names the file in messages) and validates it. A text with
+    /// more `radius` keys than [`MAX_OBSTACLES`] is refused before it is parsed.
     pub fn from_ron_str(text: &str, origin: &str, body_radius: Real) -> Result<Self, LoadError> {
+        let count = text.matches("radius").count();
+        if count > MAX_OBSTACLES {
+            let problem = MapError::TooManyObstacles { count, max: MAX_OBSTACLES };
+            return Err(LoadError::Map { origin: origin.to_owned(), problem });
+        }
         let map: Map = parse_ron(text, origin)?;
         map.validate(body_radius).map_err(|problem| LoadError::Map { origin: origin.to_owned(), problem })?;
         Ok(map)

@@ -87,6 +87,7 @@ pub fn recorded_poses(map: &Map, config: &Config) -> Vec<Pose> {
 
 /// Median over `batches` of the mean time of one call of `f` \[ns\], `iters` calls a batch.
 pub fn time_ns(batches: usize, iters: usize, mut f: impl FnMut(usize)) -> Real {
+    let iters = iters.max(1);
     let mut samples: Vec<Real> = (0..batches.max(1))
         .map(|_| {
             let t = Instant::now();

@@ -62,7 +62,11 @@ pub fn quick_bench(config: &Config) -> QuickBench {
     let avoidance_step_ns = time_ns(15, 200_000, |i| {
         let _ = black_box(avoidance.step(black_box(i)));
     });
-    let poses = recorded_poses(&small, config);
+    // A goal tolerance wider than the scene ends the run at once: time the start pose then.
+    let mut poses = recorded_poses(&small, config);
+    if poses.is_empty() {
+        poses.push(small.start);
+    }
     let set = ObstacleSet::for_map(&small, config);
     let mut controller = HybridController::new(config, ControllerKind::Hybrid);
     let hybrid_step_ns = time_ns(15, poses.len(), |i| {

@@ -96,7 +96,7 @@ impl StressSpec {
 
     /// The indices this shard runs, in order.
     pub fn indices(&self) -> Vec<usize> {
-        (0..self.maps).filter(|&i| self.shard.owns(i)).collect()
+        (self.shard.index..self.maps).step_by(self.shard.count).collect()
     }
 
     /// Checks that every map of this shard can be generated (before anything runs).

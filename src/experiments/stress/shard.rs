@@ -35,6 +35,11 @@ impl Shard {
     /// The whole batch.
     pub const ALL: Shard = Shard { index: 0, count: 1 };
 
+    /// How many of `maps` maps this shard runs.
+    pub fn owned_of(&self, maps: usize) -> usize {
+        if self.index >= maps { 0 } else { (maps - self.index).div_ceil(self.count) }
+    }
+
     /// Whether this shard runs map `index`.
     pub fn owns(&self, index: usize) -> bool {
         index % self.count == self.index
