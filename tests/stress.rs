@@ -135,3 +135,37 @@ fn shard_environment_is_read_as_documented() {
     assert!(Shard::parse("3/3").is_err() && Shard::parse("x").is_err());
     assert_eq!(Shard::parse("2/5"), Ok(Shard { index: 2, count: 5 }));
 }
+
+/// Under disturbances a failure replays from its file alone: the header holds the exact
+/// command (config file with the disturbances, controller, the map's noise seed), the replay
+/// ends the same way, and the shrunk copy, shrunk under the same settings, fails the same way.
+/// (Before, shrinking and replay used noise seed 0 while the run used the map's own.)
+#[test]
+fn disturbed_failures_replay_with_the_command_in_their_header() {
+    let dir = scratch("disturbed-failures");
+    let out = hybridnav(
+        &[
+            "stress", "--maps", "6", "--seed", "3", "--wheel-noise", "2.5", "--pose-noise", "0.02", "--json",
+            "--failures", dir.to_str().unwrap(),
+        ],
+        &[],
+    );
+    let r = report(&out);
+    let failed: Vec<_> = r.episodes.iter().filter(|e| e.failed()).collect();
+    assert!(failed.len() >= 2, "the disturbances make some maps fail");
+    for e in failed {
+        let stem = format!("seed-{}-{}", e.seed, e.outcome.label());
+        assert!(dir.join(format!("{stem}.config.ron")).exists());
+        for file in [dir.join(format!("{stem}.ron")), dir.join(format!("{stem}-shrunk.ron"))] {
+            let text = std::fs::read_to_string(&file).unwrap();
+            let replay = text.lines().find_map(|l| l.strip_prefix("// replay: hybridnav ")).expect("replay line");
+            let mut args: Vec<&str> = replay.split_whitespace().collect();
+            assert!(args.contains(&"--noise-seed") && args.contains(&e.seed.to_string().as_str()), "{replay}");
+            args.push("--json");
+            let run = hybridnav(&args, &[]);
+            let v: serde_json::Value = serde_json::from_slice(&run.stdout).expect("replay prints JSON");
+            assert_eq!(v["outcome"], e.outcome.label(), "{} replays to another outcome", file.display());
+            assert_eq!(v["verdict"], e.verdict.label(), "{} replays to another verdict", file.display());
+        }
+    }
+}

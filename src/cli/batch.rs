@@ -223,7 +223,8 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         let failing: Vec<_> = maps.iter().zip(&report.episodes).filter(|(_, e)| e.failed()).collect();
         let written: Result<Vec<_>, std::io::Error> = pool.install(|| {
             use rayon::prelude::*;
-            failing.par_iter().map(|((_, map), record)| write_failure(dir, record, map, &spec.settings)).collect()
+            let preset = args.set.config.preset_label();
+            failing.par_iter().map(|((_, map), record)| write_failure(dir, record, map, &spec.settings, preset)).collect()
         });
         let written = written.with_context(|| format!("{}: cannot write a failure", dir.display()))?;
         eprintln!("wrote {} failing maps (and shrunk copies) to {}", written.len(), dir.display());

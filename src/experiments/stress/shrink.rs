@@ -52,39 +52,60 @@ pub fn shrink(map: &Map, settings: &RunSettings, kind: FailureKind) -> Map {
     }
 }
 
-/// The replay line written at the top of a failure file.
-fn header(record: &EpisodeRecord, settings: &RunSettings, what: &str) -> String {
-    let controller = settings.controller.label();
+/// The settings a failure ran with: the batch's, with the map's own noise seed (what
+/// [`super::run_batch`] gives each map).
+pub fn settings_of(record: &EpisodeRecord, batch: &RunSettings) -> RunSettings {
+    RunSettings { noise_seed: record.seed, ..batch.clone() }
+}
+
+/// The command that replays `map_file` exactly: its config file (every parameter, the
+/// disturbances, tracker and selection rule included), the controller and the noise seed.
+pub fn replay_command(map_file: &str, config_file: &str, settings: &RunSettings) -> String {
     format!(
-        "// hybridnav stress failure ({what}): seed {}, outcome {}, verdict {}\n// replay: hybridnav run FILE --controller {controller} --selection {}\n",
-        record.seed,
-        record.outcome.label(),
-        record.verdict.label(),
-        settings.config.selection.rule.label()
+        "hybridnav run {map_file} --config {config_file} --controller {} --noise-seed {}",
+        settings.controller.label(),
+        settings.noise_seed
     )
 }
 
-/// Writes `map` and its shrunk copy for a failing `record` into `dir`:
-/// `seed-S-OUTCOME.ron` and `seed-S-OUTCOME-shrunk.ron`. Returns both paths.
+/// The header written at the top of a failure file.
+fn header(record: &EpisodeRecord, what: &str, replay: &str, preset: &str) -> String {
+    format!(
+        "// hybridnav stress failure ({what}): seed {}, outcome {}, verdict {}, preset {preset}\n// replay: {replay}\n",
+        record.seed,
+        record.outcome.label(),
+        record.verdict.label(),
+    )
+}
+
+/// Writes the failure of `record` on `map` into `dir`: `seed-S-OUTCOME.ron`, its shrunk copy
+/// `seed-S-OUTCOME-shrunk.ron`, and `seed-S-OUTCOME.config.ron`, the complete configuration
+/// both ran with. Each map's header holds the exact replay command. `batch` is the batch's
+/// settings (the map's noise seed is applied here, and shrinking uses the same settings);
+/// `preset` names the preset the config was read over. Returns the two map paths.
 pub fn write_failure(
     dir: &Path,
     record: &EpisodeRecord,
     map: &Map,
-    settings: &RunSettings,
+    batch: &RunSettings,
+    preset: &str,
 ) -> std::io::Result<(PathBuf, PathBuf)> {
+    let settings = settings_of(record, batch);
     let stem = format!("seed-{}-{}", record.seed, record.outcome.label());
     let full = dir.join(format!("{stem}.ron"));
     let small = dir.join(format!("{stem}-shrunk.ron"));
-    let text = |m: &Map, what: &str| -> std::io::Result<String> {
+    let config = dir.join(format!("{stem}.config.ron"));
+    let config_text = settings.config.to_ron_string().map_err(std::io::Error::other)?;
+    std::fs::write(&config, format!("// the configuration of {stem}.ron and {stem}-shrunk.ron\n{config_text}\n"))?;
+    let text = |m: &Map, file: &Path, what: &str| -> std::io::Result<String> {
         let body = m.to_ron_string().map_err(std::io::Error::other)?;
-        Ok(format!("{}{body}\n", header(record, settings, what)))
+        let replay = replay_command(&file.display().to_string(), &config.display().to_string(), &settings);
+        Ok(format!("{}{body}\n", header(record, what, &replay, preset)))
     };
-    std::fs::write(&full, text(map, "as generated")?)?;
-    let mut shrunk = shrink(map, settings, FailureKind::of(record));
+    std::fs::write(&full, text(map, &full, "as generated")?)?;
+    let mut shrunk = shrink(map, &settings, FailureKind::of(record));
     shrunk.name = Some(format!("{}-shrunk", map.name.as_deref().unwrap_or("map")));
-    std::fs::write(
-        &small,
-        text(&shrunk, &format!("shrunk from {} to {} obstacles", map.obstacles.len(), shrunk.obstacles.len()))?,
-    )?;
+    let what = format!("shrunk from {} to {} obstacles", map.obstacles.len(), shrunk.obstacles.len());
+    std::fs::write(&small, text(&shrunk, &small, &what)?)?;
     Ok((full, small))
 }
