@@ -133,3 +133,29 @@ fn bad_disturbance_options_exit_2() {
         assert!(String::from_utf8_lossy(&out.stderr).contains("disturbance."), "{args:?}");
     }
 }
+
+/// The safety filter accounts for a known actuator lag: on sparse maps with τ = 0.4 s (seed 3,
+/// the batch) no run collides, while the same filter blind to the lag
+/// (`actuator_lag: Some(0.0)`) lets several collide.
+#[test]
+fn the_safety_filter_keeps_lagged_actuators_clear_of_obstacles() {
+    use hybridnav::experiments::stress::{Shard, StressSpec, run_batch};
+    use hybridnav::scenario::{ClutterSpec, Density};
+    let collisions = |blind: bool| {
+        let mut config = Config::default();
+        config.disturbance.actuator_lag = 0.4;
+        if blind {
+            config.extensions.safety_filter.actuator_lag = Some(0.0);
+        }
+        let clutter = ClutterSpec::new(20, Density::Sparse, &config);
+        let settings = hybridnav::sim::RunSettings::new(config, None, hybridnav::ControllerKind::Hybrid);
+        let spec = StressSpec { maps: 60, seed: 3, clutter, settings, shard: Shard::ALL };
+        let maps = spec.generate_all().unwrap();
+        run_batch(&spec, &maps, hybridnav::paper::action_selection::SelectionRule::Proposed, &|| {})
+            .iter()
+            .filter(|e| e.verdict == hybridnav::sim::Verdict::Collision)
+            .count()
+    };
+    assert_eq!(collisions(false), 0, "the lag-aware filter let a run collide");
+    assert!(collisions(true) >= 3, "the blind filter should show the problem");
+}

@@ -145,8 +145,18 @@ fn disturbed_failures_replay_with_the_command_in_their_header() {
     let dir = scratch("disturbed-failures");
     let out = hybridnav(
         &[
-            "stress", "--maps", "6", "--seed", "3", "--wheel-noise", "2.5", "--pose-noise", "0.02", "--json",
-            "--failures", dir.to_str().unwrap(),
+            "stress",
+            "--maps",
+            "6",
+            "--seed",
+            "3",
+            "--wheel-noise",
+            "2.5",
+            "--pose-noise",
+            "0.02",
+            "--json",
+            "--failures",
+            dir.to_str().unwrap(),
         ],
         &[],
     );

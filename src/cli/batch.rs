@@ -224,7 +224,10 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         let written: Result<Vec<_>, std::io::Error> = pool.install(|| {
             use rayon::prelude::*;
             let preset = args.set.config.preset_label();
-            failing.par_iter().map(|((_, map), record)| write_failure(dir, record, map, &spec.settings, preset)).collect()
+            failing
+                .par_iter()
+                .map(|((_, map), record)| write_failure(dir, record, map, &spec.settings, preset))
+                .collect()
         });
         let written = written.with_context(|| format!("{}: cannot write a failure", dir.display()))?;
         eprintln!("wrote {} failing maps (and shrunk copies) to {}", written.len(), dir.display());

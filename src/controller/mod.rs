@@ -12,7 +12,7 @@ pub use pid_tracker::{PidParams, PidState, Tracker, TrackingParams, pid_law};
 pub use spatial_grid::SpatialGrid;
 
 use crate::config::Config;
-use crate::extensions::{ClusterLatch, Extensions, GateState, Progress};
+use crate::extensions::{ClusterLatch, Extensions, GateState, LagModel, Progress};
 use crate::math::{Pose, Real, Vec2};
 use crate::paper::action_selection::SelectionRule;
 use crate::paper::attraction::{AttractionController, TargetInputs};
@@ -93,6 +93,7 @@ pub struct HybridController {
     avoidance: Option<Avoidance>,
     latch: ClusterLatch,
     progress: Progress,
+    actuators: Option<LagModel>,
 }
 
 impl HybridController {
@@ -112,6 +113,11 @@ impl HybridController {
             avoidance: None,
             latch: ClusterLatch::default(),
             progress: Progress::default(),
+            actuators: {
+                let f = &config.extensions.safety_filter;
+                let lag = f.lag(config.disturbance.actuator_lag);
+                (f.enabled && lag > 0.0).then(|| LagModel::new(lag))
+            },
         }
     }
 
@@ -135,6 +141,9 @@ impl HybridController {
         self.avoidance = None;
         self.latch.clear();
         self.progress = Progress::default();
+        if let Some(model) = self.actuators.as_mut() {
+            model.reset();
+        }
     }
 
     /// The limit cycle around `obstacles[index]` with the direction of eq. (8)–(9).
@@ -160,7 +169,11 @@ impl HybridController {
         self.update_selection(pose.position(), heading, target, obstacles, dt);
         let mut output = self.behaviour_step(pose, target, dt);
         if let Some(filter) = obstacles.safety_filter() {
-            output.wheels = filter.apply(pose.position(), heading, output.wheels);
+            let actual = self.actuators.map_or((0.0, 0.0), |m| m.actual());
+            output.wheels = filter.apply(pose.position(), heading, output.wheels, actual);
+        }
+        if let Some(model) = self.actuators.as_mut() {
+            model.advance(output.wheels.to_unicycle(self.wheel_base), dt);
         }
         output
     }

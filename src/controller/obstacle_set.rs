@@ -42,7 +42,8 @@ impl ObstacleSet {
         let safety = x.safety_filter.enabled.then(|| {
             let f = &x.safety_filter;
             let (wheel_base, top_speed) = (config.robot.wheel_base, config.robot.wheel_speed_max);
-            SafetyFilter::new(&map.obstacles, rr, f.floor, f.rate, wheel_base, top_speed)
+            let lag = f.lag(config.disturbance.actuator_lag);
+            SafetyFilter::new(&map.obstacles, rr, (f.floor, f.rate, lag), wheel_base, top_speed)
         });
         Self {
             grid: SpatialGrid::new(&centres, &reaches),

@@ -25,7 +25,7 @@ pub use far_field_turning::FarFieldTurning;
 pub use keep_active::KeepActive;
 pub use rc_shrink::RcShrink;
 pub use reversal::{Progress, Reversal};
-pub use safety_filter::{SafetyFilter, SafetyFilterParams};
+pub use safety_filter::{LagModel, SafetyFilter, SafetyFilterParams};
 pub use urgency::{Urgency, closing, depth, urgent_depth};
 
 use crate::math::ParamError;

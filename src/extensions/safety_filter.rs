@@ -10,6 +10,17 @@
 //! ċᵢ ≥ −α·(cᵢ − ε) for every obstacle means v·cos θᵢ ≤ α·(cᵢ − ε): clearance decays at most
 //! exponentially towards the floor ε and never crosses it. The turn rate is left alone, so a
 //! blocked robot still turns in place.
+//!
+//! With actuators that follow the command through a first-order lag τ (v̇ₐ = (v − vₐ)/τ) the
+//! commanded speed is not the speed the robot has, and the barrier above is one order short.
+//! The filter then keeps the second-order barrier ψ = ċ + α·(c − ε) ≥ 0 with ψ̇ ≥ −ψ/τ.
+//! With ċ = −vₐ·cos θ and d(cos θ)/dt = wₐ·sin θ − vₐ·sin²θ/d (sin θ signed, the obstacle to
+//! the left positive; d the centre distance) this reads, for the command v,
+//!
+//! v·cos θ ≤ α·(c − ε) − τ·α·vₐ·cos θ − τ·vₐ·wₐ·sin θ + τ·vₐ²·sin²θ / d,
+//!
+//! vₐ and wₐ the speed and turn rate the actuators have (predicted by [`LagModel`] from the
+//! commands sent). For τ → 0 it is the first-order barrier.
 
 use crate::controller::SpatialGrid;
 use crate::math::{ParamError, Real, Vec2, check_non_negative, check_positive};
@@ -27,11 +38,14 @@ pub struct SafetyFilterParams {
     pub floor: Real,
     /// Rate α \[1/s\] (default 5): clearance may shrink at most at α·(c − ε); larger brakes later.
     pub rate: Real,
+    /// Actuator time constant τ the filter accounts for \[s\]: `None` (default) takes the
+    /// configured `disturbance.actuator_lag` as known; `Some(0.0)` ignores any lag.
+    pub actuator_lag: Option<Real>,
 }
 
 impl Default for SafetyFilterParams {
     fn default() -> Self {
-        Self { enabled: true, floor: 0.0005, rate: 5.0 }
+        Self { enabled: true, floor: 0.0005, rate: 5.0, actuator_lag: None }
     }
 }
 
@@ -39,7 +53,50 @@ impl SafetyFilterParams {
     /// ε finite and ≥ 0, α finite and > 0.
     pub fn validate(&self) -> Result<(), ParamError> {
         check_non_negative("extensions.safety_filter.floor", self.floor)?;
-        check_positive("extensions.safety_filter.rate", self.rate)
+        check_positive("extensions.safety_filter.rate", self.rate)?;
+        if let Some(lag) = self.actuator_lag {
+            check_non_negative("extensions.safety_filter.actuator_lag", lag)?;
+        }
+        Ok(())
+    }
+
+    /// τ the filter accounts for, given the plant's configured lag.
+    pub fn lag(&self, configured: Real) -> Real {
+        self.actuator_lag.unwrap_or(configured)
+    }
+}
+
+/// The forward speed and turn rate the actuators have, predicted from the commands sent
+/// through the lag, x ← x + (1 − e^(−dt/τ))·(command − x) (exact for a command held over dt;
+/// both wheels lag alike, so v and w do).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LagModel {
+    tau: Real,
+    speed: Real,
+    turn_rate: Real,
+}
+
+impl LagModel {
+    /// At rest, with time constant τ > 0.
+    pub fn new(tau: Real) -> Self {
+        Self { tau, speed: 0.0, turn_rate: 0.0 }
+    }
+
+    /// The predicted actuator speed vₐ \[m/s\] and turn rate wₐ \[rad/s\].
+    pub fn actual(&self) -> (Real, Real) {
+        (self.speed, self.turn_rate)
+    }
+
+    /// Advances the prediction by a command (v, w) held for `dt`.
+    pub fn advance(&mut self, (v, w): (Real, Real), dt: Real) {
+        let a = 1.0 - (-dt / self.tau).exp();
+        self.speed += a * (v - self.speed);
+        self.turn_rate += a * (w - self.turn_rate);
+    }
+
+    /// Back at rest (a new episode).
+    pub fn reset(&mut self) {
+        (self.speed, self.turn_rate) = (0.0, 0.0);
     }
 }
 
@@ -51,22 +108,25 @@ pub struct SafetyFilter {
     body_radius: Real,
     floor: Real,
     rate: Real,
+    lag: Real,
+    top_speed: Real,
     wheel_base: Real,
 }
 
 impl SafetyFilter {
-    /// A filter over `bodies` keeping the clearance above `floor` ε \[m\] with rate α \[1/s\];
-    /// `top_speed` bounds how far ahead it must look.
+    /// A filter over `bodies` keeping the clearance above `floor` ε \[m\] with rate α \[1/s\],
+    /// for actuators of lag τ = `lag` \[s\] (0: none); `top_speed` bounds how far ahead it must
+    /// look.
     pub fn new(
         bodies: &[Obstacle],
         body_radius: Real,
-        floor: Real,
-        rate: Real,
+        (floor, rate, lag): (Real, Real, Real),
         wheel_base: Real,
         top_speed: Real,
     ) -> Self {
-        // Beyond Rr + Ro + ε + v_max/α an obstacle cannot bind the limit (α·(c − ε) ≥ v_max).
-        let reaches: Vec<Real> = bodies.iter().map(|o| body_radius + o.radius + floor + top_speed / rate).collect();
+        // Beyond Rr + Ro + ε + v_max·(1 + τα)/α an obstacle cannot bind the limit.
+        let look = top_speed * (1.0 + lag * rate) / rate;
+        let reaches: Vec<Real> = bodies.iter().map(|o| body_radius + o.radius + floor + look).collect();
         let centres: Vec<Vec2> = bodies.iter().map(Obstacle::centre).collect();
         Self {
             grid: SpatialGrid::new(&centres, &reaches),
@@ -74,21 +134,40 @@ impl SafetyFilter {
             body_radius,
             floor,
             rate,
+            lag,
+            top_speed,
             wheel_base,
         }
     }
 
+    /// The lag τ the filter accounts for \[s\] (0: none).
+    pub fn lag(&self) -> Real {
+        self.lag
+    }
+
     /// The wheel command for the robot at `position` facing `heading` (unit vector), its
-    /// forward speed limited so that no obstacle's clearance approaches faster than α·(c − ε);
-    /// the turn rate is unchanged.
+    /// forward speed limited so that no obstacle's clearance approaches faster than α·(c − ε)
+    /// (with a lag, the second-order barrier of the module doc, given the actuators' speed and
+    /// turn rate `actual`; the command may then brake below zero, down to −v_max); the turn
+    /// rate is unchanged.
     #[inline]
-    pub fn apply(&self, position: Vec2, heading: Vec2, wheels: WheelSpeeds) -> WheelSpeeds {
+    pub fn apply(&self, position: Vec2, heading: Vec2, wheels: WheelSpeeds, actual: (Real, Real)) -> WheelSpeeds {
         let (v, w) = wheels.to_unicycle(self.wheel_base);
-        if v == 0.0 {
+        let (v_a, w_a) = actual;
+        let lagged = self.lag > 0.0;
+        let sign = if v != 0.0 {
+            v.signum()
+        } else if lagged && v_a != 0.0 {
+            v_a.signum()
+        } else {
+            0.0
+        };
+        if sign == 0.0 {
             return wheels;
         }
-        let direction = heading * v.signum();
-        let mut limited = v.abs();
+        let direction = heading * sign;
+        let (ahead, turn) = (v_a * sign, w_a * sign);
+        let mut limited = v * sign;
         self.grid.for_each_near(position, |i| {
             let o = &self.bodies[i];
             let rel = o.centre() - position;
@@ -98,9 +177,20 @@ impl SafetyFilter {
             }
             let distance = rel.norm();
             let clearance = distance - self.body_radius - o.radius;
-            // v·cos θ ≤ α·(c − ε), cos θ = towards / distance.
-            limited = limited.min((self.rate * (clearance - self.floor)).max(0.0) * distance / towards);
+            let cos = towards / distance;
+            let bound = if lagged {
+                let sin = crate::math::cross(direction, rel) / distance;
+                let tau = self.lag;
+                let numerator = self.rate * (clearance - self.floor) - tau * ahead * turn * sin
+                    + tau * ahead * ahead * sin * sin / distance;
+                numerator / cos - tau * self.rate * ahead
+            } else {
+                // v·cos θ ≤ α·(c − ε), cos θ = towards / distance.
+                (self.rate * (clearance - self.floor)).max(0.0) * distance / towards
+            };
+            limited = limited.min(bound);
         });
-        if limited >= v.abs() { wheels } else { WheelSpeeds::from_unicycle(v.signum() * limited, w, self.wheel_base) }
+        let limited = limited.max(-self.top_speed);
+        if limited >= v * sign { wheels } else { WheelSpeeds::from_unicycle(sign * limited, w, self.wheel_base) }
     }
 }
