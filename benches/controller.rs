@@ -1,9 +1,10 @@
-//! Controller benches: the fuzzy inference, the attraction step, the avoidance step, action
-//! selection over N obstacles, and the full hybrid step with 30 obstacles.
+//! Controller benches: the fuzzy inference, the attraction step, the avoidance step (the
+//! controller's own code), action selection over N obstacles, and the full hybrid step
+//! replaying real episodes of the two bench scenes.
 
-use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hybridnav::controller::ObstacleSet;
-use hybridnav::experiments::bench::fixtures::{AvoidanceBench, fuzzy_inputs, probe_poses, recorded_poses, scene};
+use hybridnav::experiments::bench::fixtures::{AvoidanceBench, fuzzy_inputs, probe_poses, record_episode, replay_scenes, scene};
 use hybridnav::math::Vec2;
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::paper::attraction::AttractionController;
@@ -75,24 +76,30 @@ fn selection(c: &mut Criterion) {
     group.finish();
 }
 
+/// The hybrid step replaying the poses of a real episode of each scene, from a fresh
+/// controller each pass; throughput in steps.
 fn hybrid(c: &mut Criterion) {
     let config = Config::default();
-    let map = scene(30, 1);
-    let poses = recorded_poses(&map, &config);
-    let set = ObstacleSet::for_map(&map, &config);
-    let target = map.target.to_vec();
-    let mut controller = HybridController::new(&config, ControllerKind::Hybrid);
-    let mut i = 0;
-    c.bench_function("hybrid_step_30_obstacles", |b| {
-        b.iter(|| {
-            i += 1;
-            if i == poses.len() {
-                i = 0;
-                controller.reset();
-            }
-            controller.step(black_box(poses[i]), target, &set, 0.01)
-        })
-    });
+    let mut group = c.benchmark_group("hybrid_step");
+    for (name, map) in replay_scenes() {
+        let episode = record_episode(&map, &config);
+        let set = ObstacleSet::for_map(&map, &config);
+        let target = map.target.to_vec();
+        let dt = config.plant.time_step;
+        group.throughput(Throughput::Elements(episode.poses.len() as u64));
+        group.bench_function(name, |b| {
+            b.iter_batched(
+                || HybridController::new(&config, ControllerKind::Hybrid),
+                |mut controller| {
+                    for &p in &episode.poses {
+                        black_box(controller.step(black_box(p), target, &set, dt));
+                    }
+                },
+                BatchSize::SmallInput,
+            )
+        });
+    }
+    group.finish();
 }
 
 criterion_group!(benches, fuzzy, avoidance, selection, hybrid);

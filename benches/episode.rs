@@ -10,10 +10,10 @@ fn episodes(c: &mut Criterion) {
     let config = Config::default();
     let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/cluttered-room.ron");
-    let fig15 = Map::load(&path, config.robot.body_radius).expect("shipped map");
+    let room = Map::load(&path, config.robot.body_radius).expect("shipped map");
     let mut group = c.benchmark_group("episode");
     group.sample_size(20);
-    group.bench_function("paper_fig15", |b| b.iter(|| run_map(black_box(&fig15), &settings, |_| {})));
+    group.bench_function("cluttered_room", |b| b.iter(|| run_map(black_box(&room), &settings, |_| {})));
     let spec = ClutterSpec::new(20, Density::Sparse, &config);
     let maps: Vec<Map> = (0..100).map(|s| generate(s, &spec).expect("sparse map")).collect();
     group.sample_size(10);

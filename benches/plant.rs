@@ -1,43 +1,60 @@
-//! Plant benches: one rapier step with our wheel model, the certificate step beside it, and
-//! the bare rapier step of the same scene (the floor), for N = 30, 300, 3 000 obstacles.
+//! Plant benches on real episodes: each scene's recorded run replayed from a fresh world each
+//! pass. `wheel_model_and_rapier` replays the wheel commands through our plant;
+//! `bare_rapier` steps the same world with the body's recorded velocity set on the same steps
+//! (the same body state changes, no wheel model): the floor, like with like; `certificate`
+//! replays the path through a fresh certificate. Throughput is in steps.
 
-use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use hybridnav::Config;
-use hybridnav::experiments::bench::fixtures::{BareWorld, open_line_scene, recorded_poses, scene};
-use hybridnav::paper::robot::WheelSpeeds;
+use hybridnav::experiments::bench::fixtures::{BareWorld, record_episode, replay_scenes};
 use hybridnav::sim::certificate::Certificate;
 use hybridnav::sim::plant::{Plant, RapierPlant};
 use std::hint::black_box;
 
 fn plant(c: &mut Criterion) {
     let config = Config::default();
-    let mut group = c.benchmark_group("plant");
-    for n in [30, 300, 3_000] {
-        // NOTE: both worlds move the robot straight along a free diagonal: no contact, so the
-        // difference is our wheel model alone.
-        let map = open_line_scene(n, 1, 0.1);
-        let mut ours = RapierPlant::new(&config, map.start, &map.obstacles);
-        let straight = WheelSpeeds { right: 0.0707, left: 0.0707 };
-        group.bench_with_input(BenchmarkId::new("wheel_model_and_rapier", n), &n, |b, _| {
-            b.iter(|| ours.step(black_box(straight)))
+    let (rr, delta, dt) = (config.robot.body_radius, config.selection.safety_margin, config.plant.time_step);
+    for (name, map) in replay_scenes() {
+        let episode = record_episode(&map, &config);
+        let mut group = c.benchmark_group(format!("plant/{name}"));
+        group.throughput(Throughput::Elements(episode.wheels.len() as u64));
+        group.bench_function("wheel_model_and_rapier", |b| {
+            b.iter_batched(
+                || RapierPlant::new(&config, map.start, &map.obstacles),
+                |mut plant| {
+                    for &w in &episode.wheels {
+                        plant.step(black_box(w));
+                    }
+                },
+                BatchSize::LargeInput,
+            )
         });
-        let mut bare = BareWorld::new(&map, &config);
-        group.bench_with_input(BenchmarkId::new("bare_rapier", n), &n, |b, _| b.iter(|| bare.step()));
-        // NOTE: the certificate replays a real run through clutter, so that near passes, where
-        // clearance is measured exactly, are in the mix.
-        let cluttered = scene(n, 1);
-        let path: Vec<_> = recorded_poses(&cluttered, &config).iter().map(|p| p.position()).collect();
-        let (rr, delta) = (config.robot.body_radius, config.selection.safety_margin);
-        let mut certificate = Certificate::new(&cluttered.obstacles, rr, delta, path[0]);
-        let mut i = 0;
-        group.bench_with_input(BenchmarkId::new("certificate", n), &n, |b, _| {
-            b.iter(|| {
-                i = (i + 1) % path.len();
-                certificate.observe(black_box(i as f64 * 0.01), path[i])
-            })
+        group.bench_function("bare_rapier", |b| {
+            b.iter_batched(
+                || BareWorld::new(&map, &config),
+                |mut world| {
+                    for (&(v, w), &set) in episode.velocities.iter().zip(&episode.actuated) {
+                        world.step_with(set, black_box(v), w);
+                    }
+                },
+                BatchSize::LargeInput,
+            )
         });
+        let path: Vec<_> = episode.poses.iter().map(|p| p.position()).collect();
+        group.throughput(Throughput::Elements(path.len() as u64));
+        group.bench_function("certificate", |b| {
+            b.iter_batched(
+                || Certificate::new(&map.obstacles, rr, delta, path[0]),
+                |mut certificate| {
+                    for (i, &p) in path.iter().enumerate() {
+                        black_box(certificate.observe((i + 1) as f64 * dt, black_box(p)));
+                    }
+                },
+                BatchSize::LargeInput,
+            )
+        });
+        group.finish();
     }
-    group.finish();
 }
 
 criterion_group!(benches, plant);

@@ -256,19 +256,17 @@ fn bench_command(args: BenchArgs) -> Result<ExitCode> {
     if args.json {
         emit(&format!("{}\n", serde_json::to_string(&b)?))?;
     } else {
-        emit(&format!(
-            "fuzzy inference     {:8.1} ns\nattraction step     {:8.1} ns\navoidance step      {:8.1} ns\nhybrid step (30)    {:8.1} ns\nselection (100)     {:8.1} ns\nselection (100000)  {:8.1} ns\nplant step (30)     {:8.2} µs\nbare rapier (30)    {:8.2} µs\ncertificate step    {:8.1} ns\nepisode             {:8.0} steps/s\n",
-            b.fuzzy_step_ns,
-            b.attraction_step_ns,
-            b.avoidance_step_ns,
-            b.hybrid_step_ns,
-            b.selection_ns_100,
-            b.selection_ns_100000,
-            b.physics_step_us,
-            b.bare_physics_step_us,
-            b.certificate_step_ns,
-            b.episode_steps_per_s
-        ))?;
+        let mut text = format!(
+            "fuzzy inference     {:8.1} ns\nattraction step     {:8.1} ns\navoidance step      {:8.1} ns\nselection (100)     {:8.1} ns\nselection (100000)  {:8.1} ns\n",
+            b.fuzzy_step_ns, b.attraction_step_ns, b.avoidance_step_ns, b.selection_ns_100, b.selection_ns_100000
+        );
+        for s in &b.scenes {
+            text.push_str(&format!(
+                "{} ({} steps replayed):\n  hybrid step         {:8.1} ns\n  plant step          {:8.2} µs\n  bare rapier         {:8.2} µs   (plant / bare {:.2})\n  certificate step    {:8.1} ns\n  episode             {:8.0} steps/s\n",
+                s.scene, s.steps, s.hybrid_step_ns, s.plant_step_us, s.bare_step_us, s.plant_over_bare, s.certificate_step_ns, s.episode_steps_per_s
+            ));
+        }
+        emit(&text)?;
     }
     Ok(ExitCode::SUCCESS)
 }

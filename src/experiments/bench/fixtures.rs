@@ -25,14 +25,6 @@ pub fn scene(n: usize, seed: u64) -> Map {
     scene_with_corridor(n, seed, None)
 }
 
-/// [`scene`] with no obstacle within `half_width` of the start–target diagonal and the robot
-/// facing along it: a ball moving straight there never touches anything (the plant benches).
-pub fn open_line_scene(n: usize, seed: u64, half_width: Real) -> Map {
-    let mut map = scene_with_corridor(n, seed, Some(half_width));
-    map.start.heading = std::f64::consts::FRAC_PI_4;
-    map
-}
-
 fn scene_with_corridor(n: usize, seed: u64, corridor: Option<Real>) -> Map {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let side = (n as Real / 20.0).sqrt().max(0.5);
@@ -140,14 +132,15 @@ impl AvoidanceBench {
     }
 }
 
-/// A bare rapier world: the same obstacles as fixed balls and one dynamic ball moving at a
-/// set velocity, stepped with no wheel model, controller or certificate (the floor).
+/// A bare rapier world: the same obstacles as fixed balls and the same robot ball, stepped
+/// with its velocity set from outside (no wheel model, controller or certificate): the floor.
 pub struct BareWorld {
     world: rapier2d_f64::prelude::PhysicsWorld,
+    robot: rapier2d_f64::prelude::RigidBodyHandle,
 }
 
 impl BareWorld {
-    /// The world of `map`.
+    /// The world of `map`, built as [`crate::sim::RapierPlant`] builds it.
     pub fn new(map: &Map, config: &Config) -> Self {
         use rapier2d_f64::prelude::*;
         let mut world = PhysicsWorld::new();
@@ -155,20 +148,92 @@ impl BareWorld {
         world.integration_parameters.dt = config.plant.time_step;
         world.integration_parameters.length_unit = config.plant.length_unit;
         for o in &map.obstacles {
-            let _ = world.insert_collider(ColliderBuilder::ball(o.radius).translation(to_glam(o.centre())), None);
+            let collider = ColliderBuilder::ball(o.radius).translation(to_glam(o.centre())).friction(0.0).restitution(0.0);
+            let _ = world.insert_collider(collider, None);
         }
         let body = RigidBodyBuilder::dynamic()
             .translation(to_glam(map.start.position()))
-            .linvel(to_glam(crate::math::Vec2::new(0.05, 0.05)))
+            .rotation(map.start.heading)
             .can_sleep(false)
             .ccd_enabled(config.plant.ccd)
             .soft_ccd_prediction(config.plant.soft_ccd_distance);
-        let _ = world.insert(body, ColliderBuilder::ball(config.robot.body_radius).mass(config.plant.mass));
-        Self { world }
+        let collider = ColliderBuilder::ball(config.robot.body_radius).mass(config.plant.mass).friction(0.0).restitution(0.0);
+        let (robot, _) = world.insert(body, collider);
+        Self { world, robot }
     }
 
-    /// One physics step.
-    pub fn step(&mut self) {
+    /// One physics step, the robot's velocity first set to (`linvel`, `angvel`) when `set`:
+    /// replayed on the steps where the wheel model changed the body, this is the same change
+    /// of body state per step as the wheel model makes.
+    pub fn step_with(&mut self, set: bool, linvel: Vec2, angvel: Real) {
+        if set {
+            let body = &mut self.world.bodies[self.robot];
+            body.set_linvel(to_glam(linvel), true);
+            body.set_angvel(angvel, true);
+        }
         self.world.step();
     }
+}
+
+/// A real episode of the default controller on the rapier plant, recorded step by step: what
+/// the controller saw, what the plant was sent, the body's velocity after each step.
+#[derive(Debug, Clone)]
+pub struct RecordedEpisode {
+    /// The map.
+    pub map: Map,
+    /// The pose the controller saw at each step.
+    pub poses: Vec<Pose>,
+    /// The wheel speeds the plant received at each step.
+    pub wheels: Vec<WheelSpeeds>,
+    /// The body's (linear, angular) velocity after each step.
+    pub velocities: Vec<(Vec2, Real)>,
+    /// Whether the wheel model changed the body's velocity at each step.
+    pub actuated: Vec<bool>,
+}
+
+/// The plant of a recorded run: the rapier plant, logging.
+struct Recorder {
+    plant: crate::sim::RapierPlant,
+    wheels: Vec<WheelSpeeds>,
+    velocities: Vec<(Vec2, Real)>,
+    actuated: Vec<bool>,
+}
+
+impl crate::sim::Plant for Recorder {
+    fn pose(&self) -> Pose {
+        self.plant.pose()
+    }
+    fn step(&mut self, wheels: WheelSpeeds) {
+        self.plant.step(wheels);
+        self.wheels.push(wheels);
+        self.velocities.push(self.plant.velocity());
+        self.actuated.push(self.plant.actuated_last_step());
+    }
+    fn time_step(&self) -> Real {
+        self.plant.time_step()
+    }
+    fn in_contact(&self) -> bool {
+        self.plant.in_contact()
+    }
+}
+
+/// Runs `map` under `config` and records it.
+pub fn record_episode(map: &Map, config: &Config) -> RecordedEpisode {
+    let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
+    let plant = crate::sim::RapierPlant::new(config, map.start, &map.obstacles);
+    let mut recorder = Recorder { plant, wheels: Vec::new(), velocities: Vec::new(), actuated: Vec::new() };
+    let mut poses = Vec::new();
+    let _ = crate::sim::run_loop(&mut recorder, map, &settings, |r| poses.push(r.pose));
+    let Recorder { wheels, velocities, actuated, .. } = recorder;
+    RecordedEpisode { map: map.clone(), poses, wheels, velocities, actuated }
+}
+
+/// The two scenes the benches replay: `cluttered-room` (the shipped map, ten obstacles, circles
+/// apart) and a dense generated map (30 obstacles, overlapping circles, seed 7), named.
+pub fn replay_scenes() -> Vec<(&'static str, Map)> {
+    let room = crate::scenario::Map::from_ron_str(include_str!("../../../maps/cluttered-room.ron"), "cluttered-room", 0.035)
+        .expect("the shipped map loads");
+    let spec = crate::scenario::ClutterSpec::new(30, crate::scenario::Density::Dense, &Config::default());
+    let dense = crate::scenario::generate(7, &spec).expect("seed 7 generates");
+    vec![("cluttered-room", room), ("dense-30", dense)]
 }

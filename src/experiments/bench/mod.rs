@@ -1,22 +1,48 @@
 //! `hybridnav bench`: the quick self-timing of the controller, plant and certificate. The
-//! criterion benches in `benches/` time the same subjects, built by [`fixtures`].
+//! criterion benches in `benches/` time the same subjects, built by [`fixtures`]. The plant,
+//! bare rapier, certificate and hybrid-step figures replay real episodes (see
+//! [`fixtures::record_episode`]) of two scenes, from a fresh plant or certificate each pass.
 
 #[doc(hidden)]
 pub mod fixtures;
 
 use crate::config::Config;
 use crate::controller::{ControllerKind, HybridController, ObstacleSet};
-use crate::math::{Pose, Real, Vec2};
+use crate::math::{Real, Vec2};
 use crate::paper::action_selection::SelectionRule;
 use crate::paper::attraction::AttractionController;
-use crate::paper::robot::WheelSpeeds;
 use crate::sim::certificate::Certificate;
 use crate::sim::episode::{RunSettings, run_map};
 use crate::sim::plant::{Plant, RapierPlant};
-use fixtures::{AvoidanceBench, BareWorld, fuzzy_inputs, open_line_scene, probe_poses, recorded_poses, scene, time_ns};
+use fixtures::{
+    AvoidanceBench, BareWorld, RecordedEpisode, fuzzy_inputs, probe_poses, record_episode, replay_scenes, scene,
+    time_ns,
+};
 use serde::Serialize;
 use std::hint::black_box;
 use std::time::Instant;
+
+/// One replayed scene's figures (medians on this machine).
+#[derive(Debug, Clone, Serialize)]
+pub struct SceneBench {
+    /// The scene.
+    pub scene: &'static str,
+    /// Steps of its recorded episode.
+    pub steps: usize,
+    /// Full hybrid controller step, replaying the episode's poses \[ns\].
+    pub hybrid_step_ns: Real,
+    /// Our plant step (wheel model + rapier), replaying the episode's wheel commands \[µs\].
+    pub plant_step_us: Real,
+    /// Bare rapier step on the same trajectory: the body's recorded velocity set on the steps
+    /// where the wheel model changed it \[µs\].
+    pub bare_step_us: Real,
+    /// plant / bare.
+    pub plant_over_bare: Real,
+    /// Certificate step over the episode's path, from a fresh certificate \[ns\].
+    pub certificate_step_ns: Real,
+    /// Closed-loop steps per second of the whole episode on one core.
+    pub episode_steps_per_s: Real,
+}
 
 /// What `hybridnav bench --json` prints: medians on this machine.
 #[derive(Debug, Clone, Serialize)]
@@ -25,25 +51,101 @@ pub struct QuickBench {
     pub fuzzy_step_ns: Real,
     /// Whole attraction step: eq. (2)–(4), inference, saturation \[ns\].
     pub attraction_step_ns: Real,
-    /// Avoidance step: limit cycle + sliding mode \[ns\].
+    /// Avoidance step of the controller: limit cycle, gate, sliding mode \[ns\].
     pub avoidance_step_ns: Real,
-    /// Full hybrid step with 30 obstacles, replaying a real run \[ns\].
-    pub hybrid_step_ns: Real,
     /// Action selection among 100 obstacles \[ns\].
     pub selection_ns_100: Real,
     /// Action selection among 100 000 obstacles \[ns\].
     pub selection_ns_100000: Real,
-    /// Our plant step (wheel model + rapier) with 30 obstacles \[µs\].
-    pub physics_step_us: Real,
-    /// Bare rapier step of the same scene \[µs\].
-    pub bare_physics_step_us: Real,
-    /// Certificate step with 30 obstacles \[ns\].
-    pub certificate_step_ns: Real,
-    /// Closed-loop steps per second of a whole episode on one core (cluttered-room-like scene).
-    pub episode_steps_per_s: Real,
+    /// The replayed scenes.
+    pub scenes: Vec<SceneBench>,
 }
 
-/// The quick self-timing (about 5 s).
+/// Median over `batches` passes of the time per step of `pass` over `steps` steps, each pass
+/// from a fresh state made by `setup` (not timed) \[ns\].
+pub fn time_passes<S>(batches: usize, steps: usize, mut setup: impl FnMut() -> S, mut pass: impl FnMut(&mut S)) -> Real {
+    let mut samples: Vec<Real> = (0..batches.max(1))
+        .map(|_| {
+            let mut state = setup();
+            let t = Instant::now();
+            pass(&mut state);
+            t.elapsed().as_nanos() as Real / steps.max(1) as Real
+        })
+        .collect();
+    samples.sort_by(Real::total_cmp);
+    samples[samples.len() / 2]
+}
+
+/// The replay figures of one recorded episode.
+pub fn scene_bench(name: &'static str, episode: &RecordedEpisode, config: &Config) -> SceneBench {
+    let map = &episode.map;
+    let steps = episode.wheels.len();
+    let dt = config.plant.time_step;
+    let target = map.target.to_vec();
+    let set = ObstacleSet::for_map(map, config);
+    let hybrid_step_ns = time_passes(
+        9,
+        episode.poses.len(),
+        || HybridController::new(config, ControllerKind::Hybrid),
+        |controller| {
+            for &p in &episode.poses {
+                let _ = black_box(controller.step(black_box(p), target, &set, dt));
+            }
+        },
+    );
+    let plant_step_us = 1e-3
+        * time_passes(
+            7,
+            steps,
+            || RapierPlant::new(config, map.start, &map.obstacles),
+            |plant| {
+                for &w in &episode.wheels {
+                    plant.step(black_box(w));
+                }
+            },
+        );
+    let bare_step_us = 1e-3
+        * time_passes(
+            7,
+            steps,
+            || BareWorld::new(map, config),
+            |world| {
+                for (&(v, w), &set) in episode.velocities.iter().zip(&episode.actuated) {
+                    world.step_with(set, v, w);
+                }
+            },
+        );
+    let path: Vec<Vec2> = episode.poses.iter().map(|p| p.position()).collect();
+    let (rr, delta) = (config.robot.body_radius, config.selection.safety_margin);
+    let certificate_step_ns = time_passes(
+        9,
+        path.len(),
+        || Certificate::new(&map.obstacles, rr, delta, path.first().copied().unwrap_or_else(|| map.start.position())),
+        |certificate| {
+            for (i, &p) in path.iter().enumerate() {
+                let _ = black_box(certificate.observe((i + 1) as Real * dt, p));
+            }
+        },
+    );
+    let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
+    let t = Instant::now();
+    let mut run_steps = 0;
+    for _ in 0..3 {
+        run_steps += run_map(map, &settings, |_| {}).steps;
+    }
+    SceneBench {
+        scene: name,
+        steps,
+        hybrid_step_ns,
+        plant_step_us,
+        bare_step_us,
+        plant_over_bare: plant_step_us / bare_step_us,
+        certificate_step_ns,
+        episode_steps_per_s: run_steps as Real / t.elapsed().as_secs_f64(),
+    }
+}
+
+/// The quick self-timing (a few seconds).
 pub fn quick_bench(config: &Config) -> QuickBench {
     let small = scene(30, 1);
     let attraction = AttractionController::new(&config.fuzzy, &config.robot);
@@ -62,19 +164,6 @@ pub fn quick_bench(config: &Config) -> QuickBench {
     let avoidance_step_ns = time_ns(15, 200_000, |i| {
         let _ = black_box(avoidance.step(black_box(i)));
     });
-    // A goal tolerance wider than the scene ends the run at once: time the start pose then.
-    let mut poses = recorded_poses(&small, config);
-    if poses.is_empty() {
-        poses.push(small.start);
-    }
-    let set = ObstacleSet::for_map(&small, config);
-    let mut controller = HybridController::new(config, ControllerKind::Hybrid);
-    let hybrid_step_ns = time_ns(15, poses.len(), |i| {
-        if i == 0 {
-            controller.reset();
-        }
-        let _ = black_box(controller.step(black_box(poses[i]), target, &set, config.plant.time_step));
-    });
     let selection = |n: usize| {
         let map = scene(n, 4);
         let set = ObstacleSet::for_map(&map, config);
@@ -88,37 +177,9 @@ pub fn quick_bench(config: &Config) -> QuickBench {
     };
     let selection_ns_100 = selection(100);
     let selection_ns_100000 = selection(100_000);
-    let line = open_line_scene(30, 1, 0.1);
-    let mut plant = RapierPlant::new(config, line.start, &line.obstacles);
-    let straight = WheelSpeeds { right: 0.0707, left: 0.0707 };
-    let physics_step_us = 1e-3 * time_ns(9, 2_000, |_| plant.step(straight));
-    // NOTE: the robot cruises along the free diagonal (and on past the scene): no contact, so
-    // both worlds step the same free ball.
-    let mut bare = BareWorld::new(&line, config);
-    let bare_physics_step_us = 1e-3 * time_ns(9, 2_000, |_| bare.step());
-    let path: Vec<Vec2> = poses.iter().map(Pose::position).collect();
-    let mut certificate =
-        Certificate::new(&small.obstacles, config.robot.body_radius, config.selection.safety_margin, path[0]);
-    let certificate_step_ns = time_ns(15, path.len(), |i| {
-        let _ = black_box(certificate.observe(i as Real * config.plant.time_step, path[i]));
-    });
-    let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
-    let t = Instant::now();
-    let mut steps = 0;
-    for _ in 0..3 {
-        steps += run_map(&small, &settings, |_| {}).steps;
-    }
-    let episode_steps_per_s = steps as Real / t.elapsed().as_secs_f64();
-    QuickBench {
-        fuzzy_step_ns,
-        attraction_step_ns,
-        avoidance_step_ns,
-        hybrid_step_ns,
-        selection_ns_100,
-        selection_ns_100000,
-        physics_step_us,
-        bare_physics_step_us,
-        certificate_step_ns,
-        episode_steps_per_s,
-    }
+    let scenes = replay_scenes()
+        .into_iter()
+        .map(|(name, map)| scene_bench(name, &record_episode(&map, config), config))
+        .collect();
+    QuickBench { fuzzy_step_ns, attraction_step_ns, avoidance_step_ns, selection_ns_100, selection_ns_100000, scenes }
 }

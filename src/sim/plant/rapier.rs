@@ -24,6 +24,7 @@ pub struct RapierPlant {
     max_dlat: Real,
     contact_tolerance: Real,
     velocity_resolution: Real,
+    actuated: bool,
 }
 
 impl RapierPlant {
@@ -52,6 +53,7 @@ impl RapierPlant {
         Self {
             contact_tolerance,
             velocity_resolution: p.velocity_resolution,
+            actuated: false,
             world,
             robot,
             robot_collider,
@@ -63,6 +65,12 @@ impl RapierPlant {
             max_dw: p.max_angular_accel * p.time_step,
             max_dlat: p.max_lateral_accel * p.time_step,
         }
+    }
+
+    /// Whether the last step's wheel model changed the body's velocity (false when every
+    /// correction was below the motor resolution).
+    pub fn actuated_last_step(&self) -> bool {
+        self.actuated
     }
 
     /// The body's linear velocity \[m/s\] and turn rate \[rad/s\].
@@ -121,7 +129,8 @@ impl Plant for RapierPlant {
         // finite resolution, this skips rapier's user-modification path (islands update and
         // broad-phase refit, about 1 µs a step) while the robot cruises unchanged.
         let resolution = self.velocity_resolution;
-        if dv.abs() > resolution || dlat.abs() > resolution || (dw * self.wheel_base).abs() > resolution {
+        self.actuated = dv.abs() > resolution || dlat.abs() > resolution || (dw * self.wheel_base).abs() > resolution;
+        if self.actuated {
             let body = &mut self.world.bodies[self.robot];
             body.apply_impulse(to_glam((forward * dv + lateral * dlat) * self.mass), true);
             body.apply_torque_impulse(self.inertia * dw, true);
