@@ -4,7 +4,9 @@
 
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use hybridnav::controller::ObstacleSet;
-use hybridnav::experiments::bench::fixtures::{AvoidanceBench, fuzzy_inputs, probe_poses, record_episode, replay_scenes, scene};
+use hybridnav::experiments::bench::fixtures::{
+    AvoidanceBench, fuzzy_inputs, probe_poses, record_episode, replay_scenes, scene,
+};
 use hybridnav::math::Vec2;
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::paper::attraction::AttractionController;

@@ -63,3 +63,42 @@ fn contact_between_samples_is_caught_by_the_swept_check() {
     let contact = c.report().contact.expect("timed");
     assert!(contact.time > 0.0 && contact.time < 0.005, "{contact:?}");
 }
+
+/// On the kinematic plant the robot moves on arcs between samples: an arc that bulges towards
+/// an obstacle comes closer than its chord. The certificate subtracts the arc's sagitta, so
+/// its minimum stays at or below the arc's true minimum (dense sampling of eq. (1)), and within
+/// the sagitta of it.
+#[test]
+fn arcs_of_the_kinematic_plant_are_certified_with_their_sagitta() {
+    use hybridnav::math::Pose;
+    use hybridnav::paper::robot::{WheelSpeeds, integrate_kinematics};
+    use hybridnav::sim::plant::{KinematicPlant, Plant};
+    let (rr, wheel_base, dt) = (0.035, 0.053, 0.2);
+    // A quarter-turn-ish arc of radius 0.1 m to the left; the obstacle sits on the arc's inner
+    // side, nearer the arc's middle than its chord's.
+    let wheels = WheelSpeeds::from_unicycle(0.3, 3.0, wheel_base);
+    let start = Pose::new(0.0, 0.0, 0.0);
+    let end = integrate_kinematics(start, wheels, wheel_base, dt);
+    let mid = integrate_kinematics(start, wheels, wheel_base, dt / 2.0);
+    let chord_mid = (start.position() + end.position()) * 0.5;
+    let outward = (mid.position() - chord_mid).normalize();
+    let obstacle = hybridnav::scenario::Obstacle::new(
+        mid.position().x + outward.x * (rr + 0.01 + 0.002),
+        mid.position().y + outward.y * (rr + 0.01 + 0.002),
+        0.01,
+    );
+    let true_min = (0..=1000)
+        .map(|k| integrate_kinematics(start, wheels, wheel_base, dt * k as f64 / 1000.0).position())
+        .map(|p| (p - obstacle.centre()).norm() - rr - obstacle.radius)
+        .fold(f64::INFINITY, f64::min);
+    let plant = KinematicPlant::new(start, wheel_base, dt);
+    let bend = plant.bend(start, end);
+    assert!(bend > 0.004, "the arc bulges: sagitta {bend}");
+    let mut straight = Certificate::new(&[obstacle], rr, 0.01, start.position());
+    let chord_min = straight.observe(dt, end.position());
+    assert!(chord_min > true_min + 0.003, "the chord alone overstates the clearance: {chord_min} vs {true_min}");
+    let mut bent = Certificate::new(&[obstacle], rr, 0.01, start.position());
+    let certified = bent.observe_bent(dt, end.position(), bend);
+    assert!(certified <= true_min + 1e-12, "certified {certified} above the arc's {true_min}");
+    assert!(true_min - certified <= bend + 1e-12, "certified {certified}, arc {true_min}, sagitta {bend}");
+}

@@ -163,9 +163,17 @@ fn bench_with_a_goal_tolerance_wider_than_the_scene_runs_cleanly() {
     let out = hybridnav(&["bench", "--json", "--config", file.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
-    for (key, value) in v.as_object().expect("object") {
-        assert!(value.as_f64().is_some_and(f64::is_finite), "{key} = {value}");
+    fn every_number_finite(v: &serde_json::Value) -> bool {
+        match v {
+            serde_json::Value::Number(n) => n.as_f64().is_some_and(f64::is_finite),
+            serde_json::Value::Array(a) => a.iter().all(every_number_finite),
+            serde_json::Value::Object(o) => o.values().all(every_number_finite),
+            serde_json::Value::String(_) => true,
+            _ => false,
+        }
     }
+    assert!(every_number_finite(&v), "{v}");
+    assert_eq!(v["scenes"].as_array().map(Vec::len), Some(2), "{v}");
 }
 
 /// Counts a user can type that no machine could hold are refused with exit 2, before any

@@ -173,10 +173,18 @@ impl Certificate {
     /// obstacles near the swept segment (from the BVH) measured exactly; a minimum ≤ 0 is
     /// confirmed and timed by parry's shape cast.
     pub fn observe(&mut self, t1: Real, p1: Vec2) -> Real {
+        self.observe_bent(t1, p1, 0.0)
+    }
+
+    /// [`Certificate::observe`] for a motion that may leave the straight segment by up to
+    /// `bend` \[m\] (an arc's sagitta, see [`crate::sim::Plant::bend`]): the path is then within
+    /// `bend` of the chord and `bend` longer at most, so the interval's clearance is the chord's
+    /// less `bend` — a lower bound, exact again as `bend` → 0.
+    pub fn observe_bent(&mut self, t1: Real, p1: Vec2, bend: Real) -> Real {
         let (t0, p0, c0) = self.prev;
         let (c1, i1) = self.clearance_at(p1);
         self.prev = (t1, p1, c1);
-        let travel = (p1 - p0).norm();
+        let travel = (p1 - p0).norm() + 2.0 * bend;
         let bound = 0.5 * (c0 + c1 - travel);
         let threshold = self.safety_margin.max(self.report.min_clearance);
         if bound >= threshold {
@@ -184,14 +192,15 @@ impl Certificate {
             return bound.min(c1);
         }
         let (mut lowest, mut lowest_s, mut lowest_i) = (c1, 1.0, i1);
-        let reach = GlamVec2::splat(self.body_radius + threshold.max(0.0));
+        let reach = GlamVec2::splat(self.body_radius + threshold.max(0.0) + bend);
         let lo = to_glam(p0).min(to_glam(p1)) - reach;
         let hi = to_glam(p0).max(to_glam(p1)) + reach;
         let swept = Aabb::new(lo, hi);
         for leaf in self.bvh.intersect_aabb(&swept) {
             let o = &self.obstacles[leaf as usize];
             let s = closest_on_segment(p0, p1, o.centre());
-            let c = self.clearance_to(p0 + (p1 - p0) * s, leaf as usize);
+            let interior = if s > 0.0 && s < 1.0 { bend } else { 0.0 };
+            let c = self.clearance_to(p0 + (p1 - p0) * s, leaf as usize) - interior;
             if c < lowest {
                 (lowest, lowest_s, lowest_i) = (c, s, Some(leaf as usize));
             }

@@ -260,7 +260,7 @@ pub fn run_loop<P: Plant>(
         let time = steps as Real * dt;
         let next = plant.pose();
         path_length += (next.position() - pose.position()).norm();
-        let clearance = certificate.observe(time, next.position());
+        let clearance = certificate.observe_bent(time, next.position(), plant.bend(pose, next));
         if plant.in_contact() {
             certificate.note_plant_contact(time, next.position());
         }

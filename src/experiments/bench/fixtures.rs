@@ -148,7 +148,8 @@ impl BareWorld {
         world.integration_parameters.dt = config.plant.time_step;
         world.integration_parameters.length_unit = config.plant.length_unit;
         for o in &map.obstacles {
-            let collider = ColliderBuilder::ball(o.radius).translation(to_glam(o.centre())).friction(0.0).restitution(0.0);
+            let collider =
+                ColliderBuilder::ball(o.radius).translation(to_glam(o.centre())).friction(0.0).restitution(0.0);
             let _ = world.insert_collider(collider, None);
         }
         let body = RigidBodyBuilder::dynamic()
@@ -157,7 +158,8 @@ impl BareWorld {
             .can_sleep(false)
             .ccd_enabled(config.plant.ccd)
             .soft_ccd_prediction(config.plant.soft_ccd_distance);
-        let collider = ColliderBuilder::ball(config.robot.body_radius).mass(config.plant.mass).friction(0.0).restitution(0.0);
+        let collider =
+            ColliderBuilder::ball(config.robot.body_radius).mass(config.plant.mass).friction(0.0).restitution(0.0);
         let (robot, _) = world.insert(body, collider);
         Self { world, robot }
     }
@@ -231,8 +233,9 @@ pub fn record_episode(map: &Map, config: &Config) -> RecordedEpisode {
 /// The two scenes the benches replay: `cluttered-room` (the shipped map, ten obstacles, circles
 /// apart) and a dense generated map (30 obstacles, overlapping circles, seed 7), named.
 pub fn replay_scenes() -> Vec<(&'static str, Map)> {
-    let room = crate::scenario::Map::from_ron_str(include_str!("../../../maps/cluttered-room.ron"), "cluttered-room", 0.035)
-        .expect("the shipped map loads");
+    let room =
+        crate::scenario::Map::from_ron_str(include_str!("../../../maps/cluttered-room.ron"), "cluttered-room", 0.035)
+            .expect("the shipped map loads");
     let spec = crate::scenario::ClutterSpec::new(30, crate::scenario::Density::Dense, &Config::default());
     let dense = crate::scenario::generate(7, &spec).expect("seed 7 generates");
     vec![("cluttered-room", room), ("dense-30", dense)]

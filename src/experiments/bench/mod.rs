@@ -63,7 +63,12 @@ pub struct QuickBench {
 
 /// Median over `batches` passes of the time per step of `pass` over `steps` steps, each pass
 /// from a fresh state made by `setup` (not timed) \[ns\].
-pub fn time_passes<S>(batches: usize, steps: usize, mut setup: impl FnMut() -> S, mut pass: impl FnMut(&mut S)) -> Real {
+pub fn time_passes<S>(
+    batches: usize,
+    steps: usize,
+    mut setup: impl FnMut() -> S,
+    mut pass: impl FnMut(&mut S),
+) -> Real {
     let mut samples: Vec<Real> = (0..batches.max(1))
         .map(|_| {
             let mut state = setup();

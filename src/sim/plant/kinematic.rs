@@ -32,4 +32,11 @@ impl Plant for KinematicPlant {
     fn time_step(&self) -> Real {
         self.time_step
     }
+
+    /// The sagitta of the arc eq. (1) drives at constant wheel speeds: (chord/2)·|tan(Δα/4)|.
+    fn bend(&self, from: Pose, to: Pose) -> Real {
+        let chord = (to.position() - from.position()).norm();
+        let turn = crate::math::wrap_angle(to.heading - from.heading);
+        0.5 * chord * (0.25 * turn).tan().abs()
+    }
 }

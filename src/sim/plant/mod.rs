@@ -88,4 +88,12 @@ pub trait Plant {
     fn in_contact(&self) -> bool {
         false
     }
+
+    /// How far the centre's path over the last step, from `from` to `to`, may leave the
+    /// straight segment between them \[m\]; 0 for a plant that moves straight within a step
+    /// (rapier integrates each step at constant velocity).
+    fn bend(&self, from: Pose, to: Pose) -> Real {
+        let _ = (from, to);
+        0.0
+    }
 }
