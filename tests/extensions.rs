@@ -49,6 +49,7 @@ fn one_obstacle_map() -> Map {
         start: Pose::new(0.0, 0.0, 0.0),
         target: Point { x: 0.4, y: 0.0 },
         obstacles: vec![Obstacle::new(0.2, 0.005, 0.02)],
+        barn: None,
     }
 }
 
@@ -82,6 +83,7 @@ fn urgency_alone_decides_whether_an_unseen_close_obstacle_is_avoided() {
         start: Pose::new(0.0, 0.0, 0.0),
         target: Point { x: -0.5, y: 0.0 },
         obstacles: vec![Obstacle::new(0.06, 0.0, 0.02)],
+        barn: None,
     };
     for urgency in [false, true] {
         let mut config = Config::default();

@@ -314,6 +314,7 @@ fn a_step_through_an_obstacle_onto_the_target_is_a_collision() {
         start: Pose::new(0.0, 0.0, 0.0),
         target: hybridnav::scenario::Point { x: 0.3, y: 0.0 },
         obstacles: vec![hybridnav::scenario::Obstacle::new(0.15, 0.0, 0.02)],
+        barn: None,
     };
     let settings = hybridnav::sim::RunSettings::new(Config::default(), None, hybridnav::ControllerKind::Fuzzy);
     let mut plant = Teleport(map.start, Pose::new(0.3, 0.0, 0.0));

@@ -40,7 +40,7 @@ proptest! {
     ) {
         let mut config = Config::default();
         config.selection.rule = rule;
-        let map = Map { name: None, start: poses[0], target: Point { x: target.0, y: target.1 }, obstacles };
+        let map = Map { name: None, start: poses[0], target: Point { x: target.0, y: target.1 }, obstacles, barn: None };
         let set = ObstacleSet::for_map(&map, &config);
         let mut controller = HybridController::new(&config, ControllerKind::Hybrid);
         let limit = config.robot.wheel_speed_max;
@@ -56,7 +56,7 @@ proptest! {
     #[test]
     fn non_finite_input_is_refused_before_the_controller(field in 0usize..8, bad in prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)]) {
         let rr = Config::default().robot.body_radius;
-        let mut map = Map { name: None, start: Pose::new(0.0, 0.0, 0.0), target: Point { x: 0.3, y: 0.3 }, obstacles: vec![Obstacle::new(0.15, 0.0, 0.02)] };
+        let mut map = Map { name: None, start: Pose::new(0.0, 0.0, 0.0), target: Point { x: 0.3, y: 0.3 }, obstacles: vec![Obstacle::new(0.15, 0.0, 0.02)], barn: None };
         match field {
             0 => map.start.x = bad,
             1 => map.start.y = bad,

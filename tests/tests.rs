@@ -4,6 +4,8 @@ mod common;
 
 /// No heap allocation per control or certificate step (a counting global allocator).
 mod allocation;
+/// BARN import and scoring; batches over map sets.
+mod barn;
 /// The certificate against a dense brute-force check.
 mod certificate;
 /// The CLI contract: exit codes, JSON, messages naming the place, nothing written.

@@ -5,11 +5,12 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use hybridnav::controller::Tracker;
 use hybridnav::experiments::stress::shrink::write_failure;
-use hybridnav::experiments::stress::summary::BatchSettings;
+use hybridnav::experiments::stress::summary::{BatchSettings, UnloadedMap};
 use hybridnav::experiments::stress::{Shard, StressReport, StressSpec, run_batch};
 use hybridnav::experiments::sweep::{SweepParam, run_sweep};
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
+use hybridnav::scenario::{Map, MapSet};
 use hybridnav::sim::episode::RunSettings;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
@@ -55,6 +56,14 @@ pub(crate) struct GenArgs {
 /// The generated map set and the workers, shared by `stress` and `sweep`.
 #[derive(Args)]
 pub(crate) struct MapSetArgs {
+    /// Map files to run instead of generated maps: directories (their *.ron, sorted), globs
+    /// (quoted, matches sorted) or files, in the order given.
+    #[arg(value_name = "MAPS")]
+    map_files: Vec<PathBuf>,
+    /// Stop at the first map file that does not load (default: report it by path, run the
+    /// rest, exit 2 at the end).
+    #[arg(long)]
+    strict: bool,
     /// Base seed S (map i gets a seed mixed from S and i, printed with failures).
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -100,7 +109,67 @@ fn check_episode_count(maps: usize, rows: usize) -> Result<()> {
     }
 }
 
+/// The maps of a batch: generated from the seed, or loaded from the files the user named.
+struct BatchMaps {
+    maps: Vec<(usize, Map)>,
+    set: Option<MapSet>,
+    unloaded: Vec<UnloadedMap>,
+}
+
+impl BatchMaps {
+    /// Names each record's map file (for a map set).
+    fn label(&self, records: &mut [hybridnav::experiments::stress::EpisodeRecord]) {
+        if let Some(set) = &self.set {
+            for r in records {
+                r.map = Some(set.file(r.index).display().to_string());
+            }
+        }
+    }
+
+    /// Exit status 2 when some map did not load, else `otherwise`.
+    fn status(&self, otherwise: ExitCode) -> ExitCode {
+        if self.unloaded.is_empty() { otherwise } else { ExitCode::from(2) }
+    }
+}
+
 impl MapSetArgs {
+    /// The named map set, if any files were named.
+    fn map_set(&self) -> Result<Option<MapSet>> {
+        if self.map_files.is_empty() {
+            return Ok(None);
+        }
+        Ok(Some(MapSet::expand(&self.map_files)?))
+    }
+
+    /// The batch's map count: the set's, or `--maps` (default `default`) for generated maps.
+    fn count(&self, set: &Option<MapSet>, maps: Option<usize>, default: usize) -> Result<usize> {
+        match (set, maps) {
+            (Some(_), Some(_)) => bail!("--maps counts generated maps; a map set runs every file it names"),
+            (Some(set), None) => Ok(set.len()),
+            (None, m) => Ok(m.unwrap_or(default)),
+        }
+    }
+
+    /// Generates or loads the maps `spec` owns. A file that does not load is reported on
+    /// stderr by path and skipped, or, with `--strict`, ends the command.
+    fn batch_maps(&self, spec: &StressSpec, set: Option<MapSet>, pool: &rayon::ThreadPool) -> Result<BatchMaps> {
+        let Some(set) = set else {
+            return Ok(BatchMaps { maps: pool.install(|| spec.generate_all())?, set: None, unloaded: Vec::new() });
+        };
+        let (maps, mut errors) = set.load(&spec.indices(), spec.settings.config.robot.body_radius);
+        if self.strict && !errors.is_empty() {
+            return Err(errors.swap_remove(0).1.into());
+        }
+        let unloaded = errors
+            .into_iter()
+            .map(|(index, e)| {
+                eprintln!("hybridnav: error: {e}");
+                UnloadedMap { index, file: set.file(index).display().to_string(), error: e.to_string() }
+            })
+            .collect();
+        Ok(BatchMaps { maps, set: Some(set), unloaded })
+    }
+
     /// The worker pool of `--jobs` threads.
     fn pool(&self) -> Result<rayon::ThreadPool> {
         let jobs = self.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -113,9 +182,9 @@ impl MapSetArgs {
 
 #[derive(Args)]
 pub(crate) struct StressArgs {
-    /// Number of maps M.
-    #[arg(long, default_value_t = 1000)]
-    maps: usize,
+    /// Number of generated maps M (default 1000).
+    #[arg(long)]
+    maps: Option<usize>,
     #[command(flatten)]
     set: MapSetArgs,
     /// Action-selection rule (overrides the config).
@@ -177,14 +246,18 @@ fn resolve_shard(args: &StressArgs) -> Result<Shard> {
 pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
     let config = args.disturbance.apply(args.set.config.load()?)?;
     let shard = resolve_shard(&args)?;
-    check_batch_size(args.maps, shard.owned_of(args.maps))?;
+    let set = args.set.map_set()?;
+    let count = args.set.count(&set, args.maps, 1000)?;
+    check_batch_size(count, shard.owned_of(count))?;
     let pool = args.set.pool()?;
     let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
     let rule =
         if args.compare { SelectionRule::Proposed } else { args.selection.map_or(config.selection.rule, Into::into) };
     let settings = RunSettings::new(config, Some(rule), args.controller.into());
-    let spec = StressSpec { maps: args.maps, seed: args.set.seed, clutter, settings, shard };
-    let maps = pool.install(|| spec.generate_all())?;
+    let spec = StressSpec { maps: count, seed: args.set.seed, clutter, settings, shard };
+    let fingerprint = set.as_ref().map(MapSet::fingerprint);
+    let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
+    let maps = &batch_maps.maps;
     if let Some(dir) = &args.failures {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("{}: cannot create the failures directory", dir.display()))?;
@@ -198,25 +271,29 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
     );
     let tick = || bar.inc(1);
     let started = Instant::now();
-    let (episodes, compare_episodes) = pool.install(|| {
-        let main = run_batch(&spec, &maps, rule, &tick);
-        let other = if args.compare { run_batch(&spec, &maps, SelectionRule::Standard, &tick) } else { Vec::new() };
+    let (mut episodes, mut compare_episodes) = pool.install(|| {
+        let main = run_batch(&spec, maps, rule, &tick);
+        let other = if args.compare { run_batch(&spec, maps, SelectionRule::Standard, &tick) } else { Vec::new() };
         (main, other)
     });
+    batch_maps.label(&mut episodes);
+    batch_maps.label(&mut compare_episodes);
     let wall = started.elapsed().as_secs_f64();
     bar.finish_and_clear();
 
     let batch = BatchSettings {
         batch_maps: spec.maps,
         seed: spec.seed,
-        obstacles: spec.clutter.obstacles,
-        density: spec.clutter.density.label().to_owned(),
+        obstacles: if fingerprint.is_some() { 0 } else { spec.clutter.obstacles },
+        density: if fingerprint.is_some() { "map-set".to_owned() } else { spec.clutter.density.label().to_owned() },
         selection: rule.label().to_owned(),
         controller: spec.settings.controller.label().to_owned(),
         preset: args.set.config.preset_label().to_owned(),
         compare: args.compare,
+        map_set: fingerprint,
     };
-    let report = StressReport::new(batch, (shard != Shard::ALL).then_some(shard), episodes, compare_episodes, wall);
+    let mut report = StressReport::new(batch, (shard != Shard::ALL).then_some(shard), episodes, compare_episodes, wall);
+    report.unloaded = batch_maps.unloaded.clone();
 
     if let Some(dir) = &args.failures {
         // Both are in index order: the maps as generated, the episodes as sorted by the report.
@@ -238,7 +315,7 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
     } else {
         emit(&format!("{}\n", report.to_text()))?;
     }
-    Ok(if report.summary.collisions > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
+    Ok(batch_maps.status(if report.summary.collisions > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS }))
 }
 
 pub(crate) fn merge_command(args: MergeArgs) -> Result<ExitCode> {
@@ -278,8 +355,9 @@ pub(crate) struct SweepArgs {
     #[arg(long, value_enum, value_delimiter = ',', default_value = "smc,pid")]
     trackers: Vec<super::TrackerArg>,
     /// Maps per level and tracker.
-    #[arg(long, default_value_t = 200)]
-    maps: usize,
+    /// Generated maps per level and tracker (default 200).
+    #[arg(long)]
+    maps: Option<usize>,
     #[command(flatten)]
     set: MapSetArgs,
     /// Print one JSON object.
@@ -292,7 +370,9 @@ pub(crate) struct SweepArgs {
 
 pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
     let config = args.set.config.load()?;
-    check_episode_count(args.maps, args.levels.len().saturating_mul(args.trackers.len()))?;
+    let set = args.set.map_set()?;
+    let count = args.set.count(&set, args.maps, 200)?;
+    check_episode_count(count, args.levels.len().saturating_mul(args.trackers.len()))?;
     let param = args.param;
     for &level in &args.levels {
         param
@@ -304,14 +384,15 @@ pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
     let pool = args.set.pool()?;
     let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
     let settings = RunSettings::new(config, None, hybridnav::ControllerKind::Hybrid);
-    let spec = StressSpec { maps: args.maps, seed: args.set.seed, clutter, settings, shard: Shard::ALL };
-    let bar = ProgressBar::new((args.maps * args.levels.len() * trackers.len()) as u64);
+    let spec = StressSpec { maps: count, seed: args.set.seed, clutter, settings, shard: Shard::ALL };
+    let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
+    let bar = ProgressBar::new((batch_maps.maps.len() * args.levels.len() * trackers.len()) as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} episodes, eta {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let tick = || bar.inc(1);
-    let report = pool.install(|| run_sweep(&spec, param, &args.levels, &trackers, &tick))?;
+    let report = pool.install(|| run_sweep(&spec, &batch_maps.maps, param, &args.levels, &trackers, &tick))?;
     bar.finish_and_clear();
     if let Some(path) = &args.plot {
         write_file(path, hybridnav::output::plot::plot_sweep(&report)?.as_bytes())?;
@@ -321,14 +402,14 @@ pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
     } else {
         emit(&report.to_text())?;
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(batch_maps.status(ExitCode::SUCCESS))
 }
 
 #[derive(Args)]
 pub(crate) struct AblateArgs {
-    /// Number of maps M (every row runs the same maps).
-    #[arg(long, default_value_t = 1000)]
-    maps: usize,
+    /// Number of generated maps M (default 1000; every row runs the same maps).
+    #[arg(long)]
+    maps: Option<usize>,
     #[command(flatten)]
     set: MapSetArgs,
     /// Action-selection rule for every row (overrides the config).
@@ -358,7 +439,9 @@ struct AblationOutput<'a> {
 pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
     use hybridnav::experiments::ablation::{ladder, run_ablation, to_markdown};
     let mut config = args.disturbance.apply(args.set.config.load()?)?;
-    check_episode_count(args.maps, hybridnav::experiments::ablation::ladder(&config).len())?;
+    let set = args.set.map_set()?;
+    let count = args.set.count(&set, args.maps, 1000)?;
+    check_episode_count(count, hybridnav::experiments::ablation::ladder(&config).len())?;
     if let Some(rule) = args.selection {
         config.selection.rule = rule.into();
     }
@@ -366,19 +449,20 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
     let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
     let rungs = ladder(&config);
     let settings = RunSettings::new(config.clone(), None, hybridnav::ControllerKind::Hybrid);
-    let spec = StressSpec { maps: args.maps, seed: args.set.seed, clutter, settings, shard: Shard::ALL };
-    let maps = pool.install(|| spec.generate_all())?;
+    let spec = StressSpec { maps: count, seed: args.set.seed, clutter, settings, shard: Shard::ALL };
+    let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
+    let maps = &batch_maps.maps;
     let bar = ProgressBar::new((maps.len() * rungs.len()) as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} episodes, {per_sec}, eta {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let tick = || bar.inc(1);
-    let rows = pool.install(|| run_ablation(&spec, &maps, &rungs, &tick));
+    let rows = pool.install(|| run_ablation(&spec, maps, &rungs, &tick));
     bar.finish_and_clear();
     if args.json {
         let output = AblationOutput {
-            maps: args.maps,
+            maps: count,
             seed: args.set.seed,
             obstacles: args.set.obstacles,
             density: spec.clutter.density.label(),
@@ -391,7 +475,7 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
     } else {
         let mut text = format!(
             "ablation: {} {} maps, {} obstacles, seed {}, {}\n",
-            args.maps,
+            count,
             spec.clutter.density.label(),
             args.set.obstacles,
             args.set.seed,
@@ -400,5 +484,5 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
         text.push_str(&hybridnav::experiments::ablation::to_text(&rows));
         emit(&text)?;
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(batch_maps.status(ExitCode::SUCCESS))
 }

@@ -2,6 +2,7 @@
 //! before any work starts; nothing is written unless the inputs were valid.
 
 mod batch;
+mod import;
 mod single;
 
 use anyhow::{Context, Result};
@@ -45,6 +46,9 @@ enum Command {
     Ablate(AblateArgs),
     /// Print the effective configuration (the preset, overlaid with --config) as RON.
     Config(ConfigCommandArgs),
+    /// Import a benchmark's worlds as maps.
+    #[command(subcommand)]
+    Import(import::ImportKind),
 }
 
 #[derive(Args)]
@@ -223,6 +227,7 @@ pub fn run() -> Result<ExitCode> {
         Command::Bench(args) => bench_command(args),
         Command::Sweep(args) => batch::sweep_command(args),
         Command::Ablate(args) => batch::ablate_command(args),
+        Command::Import(kind) => import::import_command(kind),
         Command::Config(args) => {
             let text = args.config.load()?.to_ron_string().context("cannot write the config as RON")?;
             emit(&format!("{text}\n"))?;

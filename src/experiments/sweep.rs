@@ -107,18 +107,16 @@ pub struct SweepReport {
     pub first_level_below_95: Vec<(String, Option<f64>)>,
 }
 
-/// Runs the sweep on the maps of `spec` (generated once), on the current rayon pool. Every
-/// level and tracker sees the same maps and the same noise seeds.
+/// Runs the sweep on `maps` (of `spec`'s batch), on the current rayon pool. Every level and
+/// tracker sees the same maps and the same noise seeds.
 pub fn run_sweep(
     spec: &StressSpec,
+    maps: &[(usize, crate::scenario::Map)],
     param: SweepParam,
     levels: &[f64],
     trackers: &[Tracker],
     tick: &(dyn Fn() + Sync),
 ) -> Result<SweepReport, crate::error::ConfigError> {
-    let maps = spec
-        .generate_all()
-        .map_err(|_| crate::error::ConfigError::Inconsistent("the clutter spec cannot be generated"))?;
     let mut rows = Vec::with_capacity(levels.len() * trackers.len());
     for &level in levels {
         for &tracker in trackers {
@@ -128,7 +126,7 @@ pub fn run_sweep(
             let mut run = spec.clone();
             run.settings.config = config;
             let rule = run.settings.config.selection.rule;
-            rows.push(SweepRow::new(level, tracker, &run_batch(&run, &maps, rule, tick)));
+            rows.push(SweepRow::new(level, tracker, &run_batch(&run, maps, rule, tick)));
         }
     }
     let first_level_below_95 = trackers

@@ -145,7 +145,7 @@ pub fn generate(seed: u64, spec: &ClutterSpec) -> Result<Map, CrowdedError> {
             rejected += 1;
         }
     }
-    Ok(Map { name: Some(format!("clutter-{}-{}", spec.density.label(), seed)), start, target, obstacles })
+    Ok(Map { name: Some(format!("clutter-{}-{}", spec.density.label(), seed)), start, target, obstacles, barn: None })
 }
 
 fn fits(o: &Obstacle, placed: &[Obstacle], start: Vec2, target: Vec2, rr: Real, delta: Real, density: Density) -> bool {

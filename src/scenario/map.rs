@@ -54,6 +54,9 @@ pub struct Map {
     pub target: Point,
     /// Obstacles.
     pub obstacles: Vec<Obstacle>,
+    /// For a map imported from BARN: its world, scale and optimal path (`hybridnav import barn`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub barn: Option<crate::scenario::barn::BarnInfo>,
 }
 
 /// Writes `name: "…"` rather than RON's `name: Some("…")`, so written maps read as the schema.

@@ -51,7 +51,7 @@ fn scene_with_corridor(n: usize, seed: u64, corridor: Option<Real>) -> Map {
             }
         }
     }
-    Map { name: Some(format!("bench-{n}")), start, target, obstacles }
+    Map { name: Some(format!("bench-{n}")), start, target, obstacles, barn: None }
 }
 
 /// `count` inputs (d, φ) uniform over the fuzzy domains [0, 0.7] × [−π/2, π/2].

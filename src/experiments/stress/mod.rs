@@ -17,7 +17,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// One episode of a stress run: what the summary is computed from (and what `merge` reads).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeRecord {
     /// Map index in the batch (0-based).
     pub index: usize,
@@ -42,10 +42,18 @@ pub struct EpisodeRecord {
     pub mean_tracking_error_m: f64,
     /// Mean controller step \[ns\] (wall clock: not part of determinism).
     pub controller_step_ns: f64,
+    /// The map file, for a batch over a map set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub map: Option<String>,
+    /// BARN's metric, for a map imported from BARN ([`crate::scenario::barn::metric`], success
+    /// being ours: reached without collision; OT from the robot's `wheel_speed_max`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub barn_metric: Option<f64>,
 }
 
 impl EpisodeRecord {
-    fn new(index: usize, seed: u64, r: &EpisodeResult) -> Self {
+    fn new(index: usize, seed: u64, r: &EpisodeResult, map: &Map, top_speed: f64) -> Self {
+        let success = r.outcome == Outcome::Reached && r.verdict() != Verdict::Collision;
         Self {
             index,
             seed,
@@ -58,6 +66,10 @@ impl EpisodeRecord {
             max_tracking_error_m: r.max_tracking_error_m,
             mean_tracking_error_m: r.mean_tracking_error_m,
             controller_step_ns: r.controller_step_ns,
+            map: None,
+            barn_metric: map
+                .barn
+                .map(|b| crate::scenario::barn::metric(success, r.sim_time_s, b.optimal_path_m, top_speed)),
         }
     }
 
@@ -129,7 +141,7 @@ pub fn run_batch(
             settings.noise_seed = spec.map_seed(*index);
             let result = run_map(map, &settings, |_| {});
             tick();
-            EpisodeRecord::new(*index, spec.map_seed(*index), &result)
+            EpisodeRecord::new(*index, spec.map_seed(*index), &result, map, settings.config.robot.wheel_speed_max)
         })
         .collect()
 }

@@ -78,8 +78,8 @@ fn header(record: &EpisodeRecord, what: &str, replay: &str, preset: &str) -> Str
     )
 }
 
-/// Writes the failure of `record` on `map` into `dir`: `seed-S-OUTCOME.ron`, its shrunk copy
-/// `seed-S-OUTCOME-shrunk.ron`, and `seed-S-OUTCOME.config.ron`, the complete configuration
+/// Writes the failure of `record` on `map` into `dir`: `seed-S-OUTCOME.ron` (for a map file,
+/// `STEM-OUTCOME.ron`), its shrunk copy `…-shrunk.ron`, and `….config.ron`, the complete configuration
 /// both ran with. Each map's header holds the exact replay command. `batch` is the batch's
 /// settings (the map's noise seed is applied here, and shrinking uses the same settings);
 /// `preset` names the preset the config was read over. Returns the two map paths.
@@ -91,7 +91,9 @@ pub fn write_failure(
     preset: &str,
 ) -> std::io::Result<(PathBuf, PathBuf)> {
     let settings = settings_of(record, batch);
-    let stem = format!("seed-{}-{}", record.seed, record.outcome.label());
+    // A generated map is named by its seed (`gen --seed S` rebuilds it), a map file by its stem.
+    let name = record.map.as_deref().and_then(|m| Path::new(m).file_stem()).map(|s| s.to_string_lossy().into_owned());
+    let stem = format!("{}-{}", name.unwrap_or_else(|| format!("seed-{}", record.seed)), record.outcome.label());
     let full = dir.join(format!("{stem}.ron"));
     let small = dir.join(format!("{stem}-shrunk.ron"));
     let config = dir.join(format!("{stem}.config.ron"));

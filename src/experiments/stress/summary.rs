@@ -63,6 +63,9 @@ pub struct Summary {
     pub mean_tracking_error_m: Distribution,
     /// Mean controller step \[ns\] per episode (wall clock).
     pub controller_step_ns: Distribution,
+    /// Mean of BARN's metric over the episodes on BARN maps (`None`: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub barn_metric_mean: Option<f64>,
 }
 
 impl Summary {
@@ -87,6 +90,10 @@ impl Summary {
                 episodes.iter().filter(|e| e.mean_tracking_error_m > 0.0).map(|e| e.mean_tracking_error_m).collect(),
             ),
             controller_step_ns: Distribution::of(episodes.iter().map(|e| e.controller_step_ns).collect()),
+            barn_metric_mean: {
+                let metrics: Vec<f64> = episodes.iter().filter_map(|e| e.barn_metric).collect();
+                (!metrics.is_empty()).then(|| metrics.iter().sum::<f64>() / metrics.len() as f64)
+            },
         }
     }
 }
@@ -156,6 +163,20 @@ pub struct BatchSettings {
     pub preset: String,
     /// Whether both rules ran.
     pub compare: bool,
+    /// For a batch over map files: their count and fingerprint (`None`: generated maps).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub map_set: Option<String>,
+}
+
+/// A map of a map set that did not load: the batch went on without it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct UnloadedMap {
+    /// Map index in the batch.
+    pub index: usize,
+    /// The file.
+    pub file: String,
+    /// Why it did not load.
+    pub error: String,
 }
 
 /// The `stress --json` object: settings, summary, optional comparison, wall clock, and the
@@ -181,6 +202,9 @@ pub struct StressReport {
     /// With `--compare`, the standard rule's episodes.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub compare_episodes: Vec<EpisodeRecord>,
+    /// Maps of the set that did not load.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub unloaded: Vec<UnloadedMap>,
 }
 
 /// Shard reports that do not add up to one batch.
@@ -229,6 +253,7 @@ impl StressReport {
             wall_time_s,
             episodes,
             compare_episodes,
+            unloaded: Vec::new(),
         }
     }
 
@@ -237,6 +262,7 @@ impl StressReport {
         let first = reports.first().ok_or(MergeError::Empty)?.batch.clone();
         let mut episodes = Vec::new();
         let mut compare_episodes = Vec::new();
+        let mut unloaded = Vec::new();
         let mut wall = 0.0;
         for (k, r) in reports.into_iter().enumerate() {
             if r.batch != first {
@@ -245,15 +271,22 @@ impl StressReport {
             wall += r.wall_time_s;
             episodes.extend(r.episodes);
             compare_episodes.extend(r.compare_episodes);
+            unloaded.extend(r.unloaded);
         }
         episodes.sort_by_key(|e| e.index);
-        if let Some(w) = episodes.windows(2).find(|w| w[0].index == w[1].index) {
-            return Err(MergeError::Duplicate(w[0].index));
+        unloaded.sort_by_key(|u| u.index);
+        let mut indices: Vec<usize> =
+            episodes.iter().map(|e| e.index).chain(unloaded.iter().map(|u| u.index)).collect();
+        indices.sort_unstable();
+        if let Some(w) = indices.windows(2).find(|w| w[0] == w[1]) {
+            return Err(MergeError::Duplicate(w[0]));
         }
-        if episodes.len() != first.batch_maps {
-            return Err(MergeError::Incomplete { got: episodes.len(), want: first.batch_maps });
+        if indices.len() != first.batch_maps {
+            return Err(MergeError::Incomplete { got: indices.len(), want: first.batch_maps });
         }
-        Ok(Self::new(first, None, episodes, compare_episodes, wall))
+        let mut merged = Self::new(first, None, episodes, compare_episodes, wall);
+        merged.unloaded = unloaded;
+        Ok(merged)
     }
 
     /// The report with every wall-clock figure zeroed: what must be identical run after run
@@ -277,14 +310,15 @@ impl StressReport {
             format!("median {:.p$} {unit}, p95 {:.p$}, max {:.p$}", x.median * k, x.p95 * k, x.max * k, p = prec)
         };
         let mut text = format!(
-            "{} {} maps, {} obstacles, {} / {} / {}{}\n  reached {} ({:.1} %), collisions {}, margin runs {}, timeouts {}, stuck {}\n  path length: {}\n  sim time:    {}\n  min clearance: min {:.4} m, median {:.4}, p95 {:.4}\n  controller step: {}\n  {:.1} episodes/s ({:.2} s wall)",
+            "{} {} maps{}, {} / {} / {}{}{}\n  reached {} ({:.1} %), collisions {}, margin runs {}, timeouts {}, stuck {}\n  path length: {}\n  sim time:    {}\n  min clearance: min {:.4} m, median {:.4}, p95 {:.4}\n  controller step: {}\n  {:.1} episodes/s ({:.2} s wall)",
             s.maps,
             b.density,
-            b.obstacles,
+            if b.map_set.is_some() { String::new() } else { format!(", {} obstacles", b.obstacles) },
             b.preset,
             b.controller,
             b.selection,
             self.shard.map_or(String::new(), |sh| format!(", shard {sh}")),
+            b.map_set.as_ref().map_or(String::new(), |m| format!(", map set of {m}")),
             s.reached,
             100.0 * s.success_rate,
             s.collisions,
@@ -300,6 +334,13 @@ impl StressReport {
             self.episodes_per_s,
             self.wall_time_s,
         );
+        if !self.unloaded.is_empty() {
+            text.push_str(&format!("\n  {} maps did not load (see stderr or `unloaded`)", self.unloaded.len()));
+        }
+        if let Some(m) = s.barn_metric_mean {
+            let worlds = self.episodes.iter().filter(|e| e.barn_metric.is_some()).count();
+            text.push_str(&format!("\n  BARN metric: mean {m:.4} over {worlds} worlds"));
+        }
         if let Some(c) = &self.comparison {
             text.push_str(&format!(
                 "\n  compare: standard/proposed path ratio median {:.4}, mean {:.4}, proposed shorter on {:.1} % of {} paired maps\n           success proposed {:.1} %, standard {:.1} % ({} collisions)",

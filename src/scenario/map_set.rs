@@ -1,0 +1,110 @@
+//! Map sets: the RON maps a user names for a batch (directories, globs, files), in a fixed
+//! order, loaded by index so that shards load only their own.
+
+use crate::error::LoadError;
+use crate::scenario::Map;
+use std::path::{Path, PathBuf};
+
+/// The files of a batch, in order: each directory's `*.ron` files sorted by name, each glob's
+/// matches sorted, plain files as given.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MapSet {
+    /// The map files; map `i` of the batch is `files[i]`.
+    pub files: Vec<PathBuf>,
+}
+
+/// A name that cannot become a set of map files.
+#[derive(Debug, thiserror::Error)]
+pub enum MapSetError {
+    /// A directory or glob that cannot be read.
+    #[error("{path}: cannot list: {problem}")]
+    List {
+        /// The argument.
+        path: String,
+        /// Why.
+        problem: String,
+    },
+    /// Nothing to run.
+    #[error("{0}: no map files (*.ron) there")]
+    Empty(String),
+}
+
+fn is_glob(text: &str) -> bool {
+    text.contains(['*', '?', '['])
+}
+
+impl MapSet {
+    /// Expands `args` (directories, globs, files) into the set.
+    ///
+    /// # Behavior
+    /// A directory contributes its `*.ron` files (not recursing), sorted by name; an argument
+    /// with `*`, `?` or `[` is a glob, its matches sorted; anything else is taken as a file
+    /// (a missing one is reported when it is loaded, with the rest of the batch). A directory
+    /// or glob that yields nothing is an error.
+    pub fn expand(args: &[PathBuf]) -> Result<Self, MapSetError> {
+        let mut files = Vec::new();
+        for arg in args {
+            let text = arg.to_string_lossy();
+            let list = |problem: String| MapSetError::List { path: text.to_string(), problem };
+            let mut found: Vec<PathBuf> = if arg.is_dir() {
+                std::fs::read_dir(arg)
+                    .map_err(|e| list(e.to_string()))?
+                    .filter_map(|e| e.ok().map(|e| e.path()))
+                    .filter(|p| p.extension().is_some_and(|x| x == "ron") && p.is_file())
+                    .collect()
+            } else if is_glob(&text) {
+                glob::glob(&text).map_err(|e| list(e.to_string()))?.filter_map(Result::ok).collect()
+            } else {
+                files.push(arg.clone());
+                continue;
+            };
+            if found.is_empty() {
+                return Err(MapSetError::Empty(text.to_string()));
+            }
+            found.sort();
+            files.extend(found);
+        }
+        Ok(Self { files })
+    }
+
+    /// Number of maps.
+    pub fn len(&self) -> usize {
+        self.files.len()
+    }
+
+    /// Whether the set is empty.
+    pub fn is_empty(&self) -> bool {
+        self.files.is_empty()
+    }
+
+    /// A fingerprint of the file list (FNV-1a of the paths, in order): shard reports of
+    /// different sets do not merge.
+    pub fn fingerprint(&self) -> String {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for f in &self.files {
+            for b in f.to_string_lossy().bytes().chain([0]) {
+                h = (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        }
+        format!("{} files, {h:016x}", self.files.len())
+    }
+
+    /// The file of map `index`.
+    pub fn file(&self, index: usize) -> &Path {
+        &self.files[index]
+    }
+
+    /// Loads the maps of `indices` for a robot of `body_radius`: the loaded ones, and the
+    /// errors of those that did not load (each names its file).
+    pub fn load(&self, indices: &[usize], body_radius: f64) -> (Vec<(usize, Map)>, Vec<(usize, LoadError)>) {
+        let mut maps = Vec::with_capacity(indices.len());
+        let mut errors = Vec::new();
+        for &i in indices {
+            match Map::load(&self.files[i], body_radius) {
+                Ok(map) => maps.push((i, map)),
+                Err(e) => errors.push((i, e)),
+            }
+        }
+        (maps, errors)
+    }
+}
