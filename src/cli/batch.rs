@@ -156,7 +156,8 @@ impl MapSetArgs {
         let Some(set) = set else {
             return Ok(BatchMaps { maps: pool.install(|| spec.generate_all())?, set: None, unloaded: Vec::new() });
         };
-        let (maps, mut errors) = set.load(&spec.indices(), spec.settings.config.robot.body_radius);
+        let loaded = set.load(&spec.indices(), spec.settings.config.robot.body_radius);
+        let (maps, mut errors) = (loaded.maps, loaded.errors);
         if self.strict && !errors.is_empty() {
             return Err(errors.swap_remove(0).1.into());
         }

@@ -13,6 +13,15 @@ pub struct MapSet {
     pub files: Vec<PathBuf>,
 }
 
+/// The maps of a set that loaded, and the errors of those that did not, by index.
+#[derive(Debug)]
+pub struct Loaded {
+    /// (index, map) in index order.
+    pub maps: Vec<(usize, Map)>,
+    /// (index, error) in index order; each error names its file.
+    pub errors: Vec<(usize, LoadError)>,
+}
+
 /// A name that cannot become a set of map files.
 #[derive(Debug, thiserror::Error)]
 pub enum MapSetError {
@@ -96,15 +105,14 @@ impl MapSet {
 
     /// Loads the maps of `indices` for a robot of `body_radius`: the loaded ones, and the
     /// errors of those that did not load (each names its file).
-    pub fn load(&self, indices: &[usize], body_radius: f64) -> (Vec<(usize, Map)>, Vec<(usize, LoadError)>) {
-        let mut maps = Vec::with_capacity(indices.len());
-        let mut errors = Vec::new();
+    pub fn load(&self, indices: &[usize], body_radius: f64) -> Loaded {
+        let mut loaded = Loaded { maps: Vec::with_capacity(indices.len()), errors: Vec::new() };
         for &i in indices {
             match Map::load(&self.files[i], body_radius) {
-                Ok(map) => maps.push((i, map)),
-                Err(e) => errors.push((i, e)),
+                Ok(map) => loaded.maps.push((i, map)),
+                Err(e) => loaded.errors.push((i, e)),
             }
         }
-        (maps, errors)
+        loaded
     }
 }
