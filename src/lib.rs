@@ -10,7 +10,7 @@
 //! |---|---|
 //! | [`paper`] | the paper's blocks only: eq. (1)–(21), Tables 1–2, §3.2, Figure 2 |
 //! | [`extensions`] | our additions, one file each, each with its switch and NOTE |
-//! | [`controller`] | the shipped controller composing both; per-map obstacle index |
+//! | [`controller`] | the shipped controller composing both; the controller interface; per-map obstacle index |
 //! | [`sim`] | rapier2d plant, disturbances, parry2d clearance certificate, closed loop |
 //! | [`scenario`] | maps, obstacles, the seeded clutter generator |
 //! | [`experiments`] | stress batches, sweeps, the ablation ladder, timing, control surface |

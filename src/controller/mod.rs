@@ -2,11 +2,13 @@
 //! each behind its switch. One allocation-free call a step.
 
 mod clusters;
+mod interface;
 mod obstacle_set;
 mod pid_tracker;
 mod spatial_grid;
 
 pub use clusters::overlap_components;
+pub use interface::Controller;
 pub use obstacle_set::ObstacleSet;
 pub use pid_tracker::{PidParams, PidState, Tracker, TrackingParams, pid_law};
 pub use spatial_grid::SpatialGrid;
@@ -41,6 +43,21 @@ impl ControllerKind {
             ControllerKind::Hybrid => "hybrid",
             ControllerKind::Fuzzy => "fuzzy",
         }
+    }
+
+    /// The controller of this kind for `config`.
+    pub fn build(self, config: &Config) -> Box<dyn Controller + Send> {
+        Box::new(HybridController::new(config, self))
+    }
+}
+
+impl Controller for HybridController {
+    fn step(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) -> ControlOutput {
+        HybridController::step(self, pose, target, obstacles, dt)
+    }
+
+    fn reset(&mut self) {
+        HybridController::reset(self);
     }
 }
 

@@ -88,6 +88,13 @@ impl ObstacleSet {
         self.obstacles.is_empty()
     }
 
+    /// Calls `visit` with every obstacle within about one grid cell (at least 2·(Rc + ξ)) of
+    /// `p`, and some farther ones: the neighbourhood a local planner needs.
+    #[inline]
+    pub fn for_each_near(&self, p: Vec2, visit: impl FnMut(usize)) {
+        self.grid.for_each_near(p, visit);
+    }
+
     /// Whether obstacle `index` is annoying for the robot at `robot` heading for `target`.
     #[inline]
     pub fn is_annoying(&self, rule: SelectionRule, robot: Vec2, target: Vec2, index: usize) -> bool {

@@ -2,7 +2,7 @@
 
 use crate::config::Config;
 use crate::controller::ObstacleSet;
-use crate::controller::{ControlOutput, ControllerKind, HybridController, Mode};
+use crate::controller::{ControlOutput, Controller, ControllerKind, Mode};
 use crate::math::{ParamError, check_finite, check_positive, check_range};
 use crate::math::{Pose, Real};
 use crate::paper::action_selection::SelectionRule;
@@ -178,18 +178,50 @@ pub fn run_map(map: &Map, settings: &RunSettings, observe: impl FnMut(&StepRecor
     }
 }
 
-/// The closed loop on any plant: select, control, step, certify, until an outcome.
+/// The closed loop on any plant with the controller of `settings.controller`.
 pub fn run_loop<P: Plant>(
     plant: &mut P,
     map: &Map,
     settings: &RunSettings,
+    observe: impl FnMut(&StepRecord),
+) -> EpisodeResult {
+    let mut controller = settings.controller.build(&settings.config);
+    drive(plant, map, settings, controller.as_mut(), observe)
+}
+
+/// Runs `map` with a controller of the caller's (any [`Controller`]) on the plant of
+/// `settings.plant`, certified and measured like the built-in ones.
+pub fn run_with(
+    map: &Map,
+    settings: &RunSettings,
+    controller: &mut dyn Controller,
+    observe: impl FnMut(&StepRecord),
+) -> EpisodeResult {
+    let c = &settings.config;
+    controller.reset();
+    match settings.plant {
+        PlantKind::Rapier => {
+            drive(&mut RapierPlant::new(c, map.start, &map.obstacles), map, settings, controller, observe)
+        }
+        PlantKind::Kinematic => {
+            let mut plant = KinematicPlant::new(map.start, c.plant_wheel_base(), c.plant.time_step);
+            drive(&mut plant, map, settings, controller, observe)
+        }
+    }
+}
+
+/// The closed loop: control, step, certify, until an outcome.
+fn drive<P: Plant>(
+    plant: &mut P,
+    map: &Map,
+    settings: &RunSettings,
+    controller: &mut dyn Controller,
     mut observe: impl FnMut(&StepRecord),
 ) -> EpisodeResult {
     let c = &settings.config;
     let rr = c.robot.body_radius;
     let target = map.target.to_vec();
     let obstacles = ObstacleSet::for_map(map, c);
-    let mut controller = HybridController::new(c, settings.controller);
     let mut certificate = Certificate::new(&map.obstacles, rr, c.selection.safety_margin, map.start.position());
     let dt = plant.time_step();
     let mut disturbance = Disturbance::new(&c.disturbance, settings.noise_seed);

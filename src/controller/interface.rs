@@ -1,0 +1,45 @@
+//! The interface every controller of the harness implements: pose, target and the map's
+//! obstacles in; wheel speeds and a small report out. `run`, `stress`, the certificate, failure
+//! capture and reports then work for it unchanged.
+
+use super::{ControlOutput, ObstacleSet};
+use crate::math::{Pose, Real, Vec2};
+
+/// A controller the episode loop drives, one call per control step.
+///
+/// # Example
+/// A controller of its own, in a few lines: drive straight at the target, slowing near it.
+/// ```
+/// use hybridnav::controller::{ControlOutput, Controller, Mode, ObstacleSet};
+/// use hybridnav::math::{Pose, Real, Vec2, wrap_angle};
+/// use hybridnav::paper::robot::WheelSpeeds;
+///
+/// struct Beeline;
+///
+/// impl Controller for Beeline {
+///     fn step(&mut self, pose: Pose, target: Vec2, _: &ObstacleSet, _dt: Real) -> ControlOutput {
+///         let to = target - pose.position();
+///         let bearing = wrap_angle(to.y.atan2(to.x) - pose.heading);
+///         let v = (0.5 * to.norm()).min(0.2) * bearing.cos().max(0.0);
+///         let wheels = WheelSpeeds::from_unicycle(v, 4.0 * bearing, 0.053).saturate(0.3);
+///         ControlOutput { wheels, mode: Mode::Attraction, obstacle: None, direction: None, tracking: None, surfaces: None }
+///     }
+///     fn reset(&mut self) {}
+/// }
+///
+/// // Run it on the rapier plant and certify it, like the built-in controllers.
+/// let map: hybridnav::Map = hybridnav::Map::from_ron_str(
+///     "(start: (x: 0.0, y: 0.0, heading: 0.0), target: (x: 0.3, y: 0.1), obstacles: [])", "inline", 0.035,
+/// ).unwrap();
+/// let settings = hybridnav::sim::RunSettings::new(hybridnav::Config::default(), None, hybridnav::ControllerKind::Hybrid);
+/// let result = hybridnav::sim::episode::run_with(&map, &settings, &mut Beeline, |_| {});
+/// assert_eq!(result.outcome, hybridnav::sim::Outcome::Reached);
+/// ```
+pub trait Controller {
+    /// One control step: robot at `pose`, bound for `target`, among `obstacles`; `dt` is the
+    /// time until the next step \[s\]. Must not allocate.
+    fn step(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) -> ControlOutput;
+
+    /// Forgets every state of the last episode.
+    fn reset(&mut self);
+}
