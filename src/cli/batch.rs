@@ -211,6 +211,13 @@ pub(crate) struct StressArgs {
     /// Shard count N for an index taken from the environment.
     #[arg(long, value_name = "N")]
     shard_count: Option<usize>,
+    /// Print (do not run) a bash script that submits this batch as a Slurm job array of N
+    /// shards plus a dependent merge job; needs --results.
+    #[arg(long, value_name = "N", requires = "results")]
+    slurm: Option<usize>,
+    /// Directory for the Slurm shards' reports, logs and `merged.json`.
+    #[arg(long, value_name = "DIR", requires = "slurm")]
+    results: Option<PathBuf>,
     #[command(flatten)]
     disturbance: DisturbanceArgs,
 }
@@ -244,7 +251,40 @@ fn resolve_shard(args: &StressArgs) -> Result<Shard> {
     Ok(Shard::from_env(|k| std::env::var(k).ok(), args.shard_count)?.unwrap_or(Shard::ALL))
 }
 
+/// The `stress` arguments of this process without `--slurm N` and `--results DIR`.
+fn args_without_slurm() -> Vec<String> {
+    let mut out = Vec::new();
+    let mut words = std::env::args().skip_while(|a| a != "stress").skip(1);
+    while let Some(word) = words.next() {
+        match word.as_str() {
+            "--json" => {}
+            "--slurm" | "--results" => {
+                words.next();
+            }
+            w if w.starts_with("--slurm=") || w.starts_with("--results=") => {}
+            _ => out.push(word),
+        }
+    }
+    out
+}
+
 pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
+    if let (Some(shards), Some(results)) = (args.slurm, &args.results) {
+        if shards == 0 {
+            bail!("--slurm must be at least 1");
+        }
+        if args.shard.is_some() || args.shard_count.is_some() {
+            bail!("--slurm sets the shards itself: drop --shard and --shard-count");
+        }
+        // Check the inputs now, so that the jobs do not all fail later.
+        let _ = args.disturbance.apply(args.set.config.load()?)?;
+        let exe = std::env::current_exe().context("cannot find this executable")?;
+        let results = std::path::absolute(results).context("cannot resolve --results")?;
+        let script =
+            super::slurm::script(&exe.display().to_string(), &args_without_slurm(), shards, &results.display().to_string());
+        emit(&script)?;
+        return Ok(ExitCode::SUCCESS);
+    }
     let config = args.disturbance.apply(args.set.config.load()?)?;
     let shard = resolve_shard(&args)?;
     let set = args.set.map_set()?;

@@ -4,6 +4,7 @@
 mod batch;
 mod import;
 mod single;
+mod slurm;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};

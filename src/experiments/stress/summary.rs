@@ -229,6 +229,30 @@ pub enum MergeError {
         /// Maps in the batch.
         want: usize,
     },
+    /// Shards of one batch missing, by index.
+    #[error("shards {} of {count} are missing", list(.missing))]
+    MissingShards {
+        /// The missing shard indices.
+        missing: Vec<usize>,
+        /// The shard count.
+        count: usize,
+    },
+    /// One shard given twice.
+    #[error("shard {index}/{count} is given twice (reports {first} and {second})")]
+    DuplicateShard {
+        /// Its index.
+        index: usize,
+        /// The shard count.
+        count: usize,
+        /// The first report's position (0-based).
+        first: usize,
+        /// The second report's position.
+        second: usize,
+    },
+}
+
+fn list(indices: &[usize]) -> String {
+    indices.iter().map(usize::to_string).collect::<Vec<_>>().join(", ")
 }
 
 impl StressReport {
@@ -260,6 +284,20 @@ impl StressReport {
     /// Combines shard reports into the report of the unsharded batch.
     pub fn merge(reports: Vec<StressReport>) -> Result<Self, MergeError> {
         let first = reports.first().ok_or(MergeError::Empty)?.batch.clone();
+        if let Some(count) = reports.iter().find_map(|r| r.shard.map(|s| s.count)) {
+            let mut seen: Vec<Option<usize>> = vec![None; count];
+            for (k, r) in reports.iter().enumerate() {
+                let Some(shard) = r.shard.filter(|s| s.count == count) else { continue };
+                if let Some(first) = seen[shard.index] {
+                    return Err(MergeError::DuplicateShard { index: shard.index, count, first, second: k });
+                }
+                seen[shard.index] = Some(k);
+            }
+            let missing: Vec<usize> = (0..count).filter(|&i| seen[i].is_none()).collect();
+            if !missing.is_empty() && reports.iter().all(|r| r.batch == first) {
+                return Err(MergeError::MissingShards { missing, count });
+            }
+        }
         let mut episodes = Vec::new();
         let mut compare_episodes = Vec::new();
         let mut unloaded = Vec::new();
