@@ -74,7 +74,7 @@ fn merge_of_three_shards_equals_the_unsharded_run() {
 
     let missing = hybridnav(&["merge", files[0].to_str().unwrap(), files[1].to_str().unwrap()], &[]);
     assert_eq!(missing.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&missing.stderr).contains("shard is missing"));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("shards 2 of 3 are missing"));
 }
 
 /// A failing map is written with its seed and outcome in the name, replays to the same
@@ -178,4 +178,32 @@ fn disturbed_failures_replay_with_the_command_in_their_header() {
             assert_eq!(v["verdict"], e.verdict.label(), "{} replays to another verdict", file.display());
         }
     }
+}
+
+/// `merge` names what is wrong with a set of shard reports: the missing shards by index, or the
+/// shard given twice.
+#[test]
+fn merge_names_missing_and_duplicate_shards() {
+    let dir = scratch("merge-shards");
+    let mut files = Vec::new();
+    for i in 0..4 {
+        let out = hybridnav(&["stress", "--maps", "8", "--seed", "2", "--json", "--shard", &format!("{i}/4")], &[]);
+        let file = dir.join(format!("shard-{i}.json"));
+        std::fs::write(&file, &out.stdout).unwrap();
+        files.push(file.to_str().unwrap().to_owned());
+    }
+    let merge = |names: &[&str]| {
+        let mut args = vec!["merge"];
+        args.extend(names);
+        let out = hybridnav(&args, &[]);
+        (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+    };
+    let (code, stderr) = merge(&[&files[0], &files[2]]);
+    assert_eq!(code, Some(2));
+    assert!(stderr.contains("shards 1, 3 of 4 are missing"), "{stderr}");
+    let (code, stderr) = merge(&[&files[0], &files[1], &files[1], &files[2], &files[3]]);
+    assert_eq!(code, Some(2));
+    assert!(stderr.contains("shard 1/4 is given twice"), "{stderr}");
+    let (code, _) = merge(&[&files[3], &files[1], &files[0], &files[2]]);
+    assert_eq!(code, Some(0));
 }

@@ -280,8 +280,12 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         let _ = args.disturbance.apply(args.set.config.load()?)?;
         let exe = std::env::current_exe().context("cannot find this executable")?;
         let results = std::path::absolute(results).context("cannot resolve --results")?;
-        let script =
-            super::slurm::script(&exe.display().to_string(), &args_without_slurm(), shards, &results.display().to_string());
+        let script = super::slurm::script(
+            &exe.display().to_string(),
+            &args_without_slurm(),
+            shards,
+            &results.display().to_string(),
+        );
         emit(&script)?;
         return Ok(ExitCode::SUCCESS);
     }
