@@ -104,5 +104,27 @@ fn hybrid(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, fuzzy, avoidance, selection, hybrid);
+/// The DWA baseline's step (231 samples, 20 rollout steps each) at 30 and 300 obstacles.
+fn dwa(c: &mut Criterion) {
+    use hybridnav::controller::Controller;
+    let config = Config::default();
+    let mut group = c.benchmark_group("dwa_step");
+    for n in [30, 300] {
+        let map = scene(n, 4);
+        let set = ObstacleSet::for_map(&map, &config);
+        let probes = probe_poses(&map, 1024, 5);
+        let target = map.target.to_vec();
+        let mut dwa = hybridnav::baselines::dwa::Dwa::new(&config);
+        let mut i = 0;
+        group.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter(|| {
+                i = (i + 1) & 1023;
+                dwa.step(black_box(probes[i]), target, &set, config.plant.time_step)
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, fuzzy, avoidance, selection, hybrid, dwa);
 criterion_main!(benches);

@@ -41,6 +41,8 @@ pub struct Config {
     pub tracking: TrackingParams,
     /// Disturbances and model mismatch (all off by default).
     pub disturbance: DisturbanceParams,
+    /// The DWA baseline (`--controller dwa`).
+    pub dwa: crate::baselines::dwa::DwaParams,
 }
 
 /// A named starting configuration.
@@ -99,6 +101,7 @@ impl Config {
         self.episode.validate()?;
         self.tracking.validate()?;
         self.disturbance.validate()?;
+        self.dwa.validate()?;
         if self.plant.time_step > self.episode.time_limit {
             return Err(ConfigError::Inconsistent("plant.time_step is longer than episode.time_limit"));
         }

@@ -11,6 +11,7 @@
 //! | [`paper`] | the paper's blocks only: eq. (1)–(21), Tables 1–2, §3.2, Figure 2 |
 //! | [`extensions`] | our additions, one file each, each with its switch and NOTE |
 //! | [`controller`] | the shipped controller composing both; the controller interface; per-map obstacle index |
+//! | [`baselines`] | controllers users would pick instead: DWA |
 //! | [`sim`] | rapier2d plant, disturbances, parry2d clearance certificate, closed loop |
 //! | [`scenario`] | maps, obstacles, the seeded clutter generator |
 //! | [`experiments`] | stress batches, sweeps, the ablation ladder, timing, control surface |
@@ -21,6 +22,7 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+pub mod baselines;
 pub mod config;
 pub mod controller;
 pub mod error;

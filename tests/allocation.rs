@@ -71,6 +71,23 @@ fn control_and_certificate_steps_allocate_nothing() {
     }
 }
 
+/// The DWA baseline's step allocates nothing either.
+#[test]
+fn the_dwa_step_allocates_nothing() {
+    use hybridnav::controller::Controller;
+    let config = Config::default();
+    let map = scene(300, 2);
+    let set = ObstacleSet::for_map(&map, &config);
+    let poses = hybridnav::experiments::bench::fixtures::probe_poses(&map, 64, 3);
+    let mut dwa = hybridnav::baselines::dwa::Dwa::new(&config);
+    let _ = dwa.step(poses[0], map.target.to_vec(), &set, 0.01);
+    let before = allocations();
+    for p in &poses {
+        let _ = dwa.step(*p, map.target.to_vec(), &set, 0.01);
+    }
+    assert_eq!(allocations() - before, 0, "heap allocations in the DWA step");
+}
+
 /// The count is real: an allocation on this thread is seen (else the test above proves nothing).
 #[test]
 fn the_counter_sees_allocations() {

@@ -74,3 +74,28 @@ fn fuzzy_alone_collides_and_the_certificate_says_so() {
     assert_eq!(contact.obstacle, 0);
     assert!(contact.time > 0.5 && contact.time < 3.0, "{contact:?}");
 }
+
+/// The DWA baseline reaches the target on the shipped single-obstacle maps without collision,
+/// and every command it sends lies in the dynamic window of the last one: |Δv| ≤ a·dt and
+/// |Δw| ≤ α·dt with the plant's acceleration limits.
+#[test]
+fn dwa_reaches_the_single_obstacle_maps_within_its_dynamic_window() {
+    let config = Config::default();
+    let dt = config.plant.time_step;
+    let (dv, dw) = (config.plant.max_linear_accel * dt, config.plant.max_angular_accel * dt);
+    for name in ["pass-clockwise.ron", "pass-counter-clockwise.ron"] {
+        let map = load(name);
+        let (r, trace) =
+            crate::common::run_with(&map, &config, SelectionRule::Proposed, ControllerKind::Dwa, PlantKind::Rapier);
+        assert_eq!(r.outcome, Outcome::Reached, "{name}: {r:?}");
+        assert_ne!(r.verdict(), Verdict::Collision, "{name}: {r:?}");
+        let mut last = (0.0, 0.0);
+        for s in &trace {
+            let (v, w) = s.control.wheels.to_unicycle(config.robot.wheel_base);
+            assert!((v - last.0).abs() <= dv + 1e-9, "{name} t = {}: Δv = {}", s.time, v - last.0);
+            assert!((w - last.1).abs() <= dw + 1e-9, "{name} t = {}: Δw = {}", s.time, w - last.1);
+            assert!(v >= 0.0, "forward only");
+            last = (v, w);
+        }
+    }
+}

@@ -207,3 +207,18 @@ fn merge_names_missing_and_duplicate_shards() {
     let (code, _) = merge(&[&files[3], &files[1], &files[0], &files[2]]);
     assert_eq!(code, Some(0));
 }
+
+/// `--controllers` runs each controller on the same maps: one summary per controller, the first
+/// being the report's main run, and the maps where some succeeded and others failed.
+#[test]
+fn controllers_are_compared_on_the_same_maps() {
+    let out = hybridnav(&["stress", "--maps", "6", "--seed", "4", "--controllers", "hybrid,fuzzy", "--json"], &[]);
+    let r = report(&out);
+    let c = r.controllers.as_ref().expect("a controller comparison");
+    let names: Vec<&str> = c.summaries.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(names, ["hybrid", "fuzzy"]);
+    assert_eq!(c.summaries[0].1, r.summary, "the first controller is the main run");
+    let fuzzy = &c.summaries[1].1;
+    assert!(fuzzy.collisions > 0, "fuzzy alone collides: {fuzzy:?}");
+    assert_eq!(c.split_maps.len(), r.summary.reached - fuzzy.reached, "hybrid reaches all, fuzzy only some");
+}

@@ -203,6 +203,11 @@ pub(crate) struct StressArgs {
     /// Run both selection rules on the same maps and compare path lengths.
     #[arg(long)]
     compare: bool,
+    /// Also run these controllers on the same maps and compare them (e.g. hybrid,dwa); the
+    /// first is the report's main run. With --failures, maps where one succeeds and another
+    /// fails are written for the failing one.
+    #[arg(long, value_enum, value_delimiter = ',')]
+    controllers: Vec<Controller>,
     /// Run only shard I of N (maps whose index ≡ I mod N). Without it, Slurm's
     /// SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT or Kubernetes' JOB_COMPLETION_INDEX
     /// (with --shard-count) are used when set.
@@ -298,7 +303,8 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
     let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
     let rule =
         if args.compare { SelectionRule::Proposed } else { args.selection.map_or(config.selection.rule, Into::into) };
-    let settings = RunSettings::new(config, Some(rule), args.controller.into());
+    let main = args.controllers.first().copied().unwrap_or(args.controller);
+    let settings = RunSettings::new(config, Some(rule), main.into());
     let spec = StressSpec { maps: count, seed: args.set.seed, clutter, settings, shard };
     let fingerprint = set.as_ref().map(MapSet::fingerprint);
     let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
@@ -339,6 +345,26 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
     };
     let mut report = StressReport::new(batch, (shard != Shard::ALL).then_some(shard), episodes, compare_episodes, wall);
     report.unloaded = batch_maps.unloaded.clone();
+    let mut split_failures = Vec::new();
+    if args.controllers.len() > 1 {
+        let mut runs = vec![(spec.settings.controller.label().to_owned(), report.episodes.clone())];
+        for &kind in &args.controllers[1..] {
+            let mut other = spec.clone();
+            other.settings.controller = kind.into();
+            let mut records = pool.install(|| run_batch(&other, maps, rule, &|| {}));
+            batch_maps.label(&mut records);
+            runs.push((other.settings.controller.label().to_owned(), records));
+        }
+        let comparison = hybridnav::experiments::stress::summary::ControllerComparison::of(&runs);
+        for (k, (name, records)) in runs.iter().enumerate().skip(1) {
+            let mut settings = spec.settings.clone();
+            settings.controller = args.controllers[k].into();
+            for r in records.iter().filter(|r| comparison.split_maps.contains(&r.index) && r.failed()) {
+                split_failures.push((name.clone(), r.clone(), settings.clone()));
+            }
+        }
+        report.controllers = Some(comparison);
+    }
 
     if let Some(dir) = &args.failures {
         // Both are in index order: the maps as generated, the episodes as sorted by the report.
@@ -353,6 +379,21 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         });
         let written = written.with_context(|| format!("{}: cannot write a failure", dir.display()))?;
         eprintln!("wrote {} failing maps (and shrunk copies) to {}", written.len(), dir.display());
+        let preset = args.set.config.preset_label();
+        for (name, record, settings) in &split_failures {
+            let map = &maps.iter().find(|(i, _)| *i == record.index).expect("the record's map").1;
+            let sub = dir.join(name);
+            std::fs::create_dir_all(&sub).with_context(|| format!("{}: cannot create", sub.display()))?;
+            write_failure(&sub, record, map, settings, preset)
+                .with_context(|| format!("{}: cannot write a failure", sub.display()))?;
+        }
+        if !split_failures.is_empty() {
+            eprintln!(
+                "wrote {} maps where another controller succeeded, under {}/<controller>/",
+                split_failures.len(),
+                dir.display()
+            );
+        }
     }
 
     if args.json {

@@ -92,6 +92,8 @@ pub(crate) enum Controller {
     Hybrid,
     /// Fuzzy attraction alone (ignores obstacles).
     Fuzzy,
+    /// The Dynamic Window Approach baseline.
+    Dwa,
 }
 
 impl From<Controller> for ControllerKind {
@@ -99,6 +101,7 @@ impl From<Controller> for ControllerKind {
         match c {
             Controller::Hybrid => ControllerKind::Hybrid,
             Controller::Fuzzy => ControllerKind::Fuzzy,
+            Controller::Dwa => ControllerKind::Dwa,
         }
     }
 }

@@ -34,6 +34,8 @@ pub enum ControllerKind {
     Hybrid,
     /// The attraction controller alone, blind to obstacles (the ablation).
     Fuzzy,
+    /// The Dynamic Window Approach baseline ([`crate::baselines::dwa`]).
+    Dwa,
 }
 
 impl ControllerKind {
@@ -42,12 +44,16 @@ impl ControllerKind {
         match self {
             ControllerKind::Hybrid => "hybrid",
             ControllerKind::Fuzzy => "fuzzy",
+            ControllerKind::Dwa => "dwa",
         }
     }
 
     /// The controller of this kind for `config`.
     pub fn build(self, config: &Config) -> Box<dyn Controller + Send> {
-        Box::new(HybridController::new(config, self))
+        match self {
+            ControllerKind::Hybrid | ControllerKind::Fuzzy => Box::new(HybridController::new(config, self)),
+            ControllerKind::Dwa => Box::new(crate::baselines::dwa::Dwa::new(config)),
+        }
     }
 }
 

@@ -144,6 +144,50 @@ impl Comparison {
     }
 }
 
+/// Several controllers on the same maps (`stress --controllers hybrid,dwa`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ControllerComparison {
+    /// (controller, its summary), in the order given.
+    pub summaries: Vec<(String, Summary)>,
+    /// Map indices where at least one controller succeeded and at least one failed.
+    pub split_maps: Vec<usize>,
+}
+
+impl ControllerComparison {
+    /// Pairs the controllers' episodes by map index.
+    pub fn of(runs: &[(String, Vec<EpisodeRecord>)]) -> Self {
+        let summaries = runs.iter().map(|(name, e)| (name.clone(), Summary::of(e))).collect();
+        let mut split_maps = Vec::new();
+        if let Some((_, first)) = runs.first() {
+            for (k, e) in first.iter().enumerate() {
+                let outcomes: Vec<bool> = runs.iter().filter_map(|(_, r)| r.get(k).map(|x| x.failed())).collect();
+                if outcomes.iter().any(|&f| f) && outcomes.iter().any(|&f| !f) {
+                    split_maps.push(e.index);
+                }
+            }
+        }
+        Self { summaries, split_maps }
+    }
+
+    /// A human table.
+    pub fn to_text(&self) -> String {
+        let mut text = String::from("\n  controllers on the same maps:");
+        for (name, s) in &self.summaries {
+            text.push_str(&format!(
+                "\n    {name:<8} reached {:>5.1} %, collisions {}, stuck {}, margin runs {}, path median {:.4} m, step median {:.0} ns",
+                100.0 * s.success_rate,
+                s.collisions,
+                s.stuck,
+                s.margin_runs,
+                s.path_length_m.median,
+                s.controller_step_ns.median
+            ));
+        }
+        text.push_str(&format!("\n    maps where some succeeded and some did not: {}", self.split_maps.len()));
+        text
+    }
+}
+
 /// What a batch was: enough to tell whether two shard reports belong together.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct BatchSettings {
@@ -193,6 +237,10 @@ pub struct StressReport {
     pub summary: Summary,
     /// standard vs proposed, with `--compare`.
     pub comparison: Option<Comparison>,
+    /// With `--controllers`, each controller's summary on the same maps and the maps where
+    /// some succeeded and others did not.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub controllers: Option<ControllerComparison>,
     /// Episodes per second of wall time (not deterministic).
     pub episodes_per_s: f64,
     /// Wall time \[s\] (summed over shards when merged; not deterministic).
@@ -278,6 +326,7 @@ impl StressReport {
             episodes,
             compare_episodes,
             unloaded: Vec::new(),
+            controllers: None,
         }
     }
 
@@ -372,6 +421,9 @@ impl StressReport {
             self.episodes_per_s,
             self.wall_time_s,
         );
+        if let Some(c) = &self.controllers {
+            text.push_str(&c.to_text());
+        }
         if !self.unloaded.is_empty() {
             text.push_str(&format!("\n  {} maps did not load (see stderr or `unloaded`)", self.unloaded.len()));
         }
