@@ -449,6 +449,9 @@ pub(crate) struct SweepArgs {
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
+    /// Which controller drives (the trackers apply to the hybrid controller's avoidance).
+    #[arg(long, value_enum, default_value = "hybrid")]
+    controller: Controller,
     /// Draw success rate against level for each tracker to this SVG file.
     #[arg(long, value_name = "FILE.svg")]
     plot: Option<PathBuf>,
@@ -469,7 +472,7 @@ pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
     let trackers: Vec<Tracker> = args.trackers.iter().map(|&t| t.into()).collect();
     let pool = args.set.pool()?;
     let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
-    let settings = RunSettings::new(config, None, hybridnav::ControllerKind::Hybrid);
+    let settings = RunSettings::new(config, None, args.controller.into());
     let spec = StressSpec { maps: count, seed: args.set.seed, clutter, settings, shard: Shard::ALL };
     let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
     let bar = ProgressBar::new((batch_maps.maps.len() * args.levels.len() * trackers.len()) as u64);
