@@ -359,8 +359,11 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         for (k, (name, records)) in runs.iter().enumerate().skip(1) {
             let mut settings = spec.settings.clone();
             settings.controller = args.controllers[k].into();
-            for r in records.iter().filter(|r| comparison.split_maps.contains(&r.index) && r.failed()) {
-                split_failures.push((name.clone(), r.clone(), settings.clone()));
+            // Records come back in index order, like the maps.
+            for (r, (_, map)) in records.iter().zip(maps) {
+                if comparison.split_maps.contains(&r.index) && r.failed() {
+                    split_failures.push((name.clone(), r.clone(), map, settings.clone()));
+                }
             }
         }
         report.controllers = Some(comparison);
@@ -380,8 +383,7 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         let written = written.with_context(|| format!("{}: cannot write a failure", dir.display()))?;
         eprintln!("wrote {} failing maps (and shrunk copies) to {}", written.len(), dir.display());
         let preset = args.set.config.preset_label();
-        for (name, record, settings) in &split_failures {
-            let map = &maps.iter().find(|(i, _)| *i == record.index).expect("the record's map").1;
+        for (name, record, map, settings) in &split_failures {
             let sub = dir.join(name);
             std::fs::create_dir_all(&sub).with_context(|| format!("{}: cannot create", sub.display()))?;
             write_failure(&sub, record, map, settings, preset)

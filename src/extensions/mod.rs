@@ -114,11 +114,6 @@ impl Extension {
             Extension::SafetyFilter => "safety_filter",
         }
     }
-
-    /// The extension named `label`.
-    pub fn from_label(label: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|e| e.label() == label)
-    }
 }
 
 impl Extensions {
