@@ -43,6 +43,8 @@ pub struct Config {
     pub disturbance: DisturbanceParams,
     /// The DWA baseline (`--controller dwa`).
     pub dwa: crate::baselines::dwa::DwaParams,
+    /// Global guidance (off by default).
+    pub guidance: crate::guidance::GuidanceParams,
 }
 
 /// A named starting configuration.
@@ -102,6 +104,7 @@ impl Config {
         self.tracking.validate()?;
         self.disturbance.validate()?;
         self.dwa.validate()?;
+        self.guidance.validate()?;
         if self.plant.time_step > self.episode.time_limit {
             return Err(ConfigError::Inconsistent("plant.time_step is longer than episode.time_limit"));
         }

@@ -11,6 +11,7 @@
 //! | [`paper`] | the paper's blocks only: eq. (1)–(21), Tables 1–2, §3.2, Figure 2 |
 //! | [`extensions`] | our additions, one file each, each with its switch and NOTE |
 //! | [`controller`] | the shipped controller composing both; the controller interface; per-map obstacle index |
+//! | [`guidance`] | global guidance: the tangent-graph planner and the carrot the controller follows |
 //! | [`baselines`] | controllers users would pick instead: DWA |
 //! | [`sim`] | rapier2d plant, disturbances, parry2d clearance certificate, closed loop |
 //! | [`scenario`] | maps, obstacles, the seeded clutter generator |
@@ -28,6 +29,7 @@ pub mod controller;
 pub mod error;
 pub mod experiments;
 pub mod extensions;
+pub mod guidance;
 pub mod math;
 pub mod output;
 pub mod paper;

@@ -18,6 +18,9 @@ mod config;
 mod extensions;
 /// Tables 1–2, the sign check, the fast inference path against eq. (5)–(6).
 mod fuzzy_tables;
+/// Global guidance: the tangent-graph planner against brute force and grid A*, unreachable
+/// targets, guided runs.
+mod guidance;
 /// Hostile input: the corpus, generated files, mutations.
 mod hostile;
 /// Invariants over random input.

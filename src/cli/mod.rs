@@ -132,15 +132,35 @@ pub(crate) struct ConfigArg {
     /// Starting configuration: `paper` (as published) or `hybridnav` (the default).
     #[arg(long, value_enum, default_value = "hybridnav")]
     pub(crate) preset: PresetArg,
+    /// Global guidance, over the config's `guidance.mode`: `none` (purely reactive) or
+    /// `roadmap` (a tangent-graph path followed through a carrot).
+    #[arg(long, value_enum)]
+    pub(crate) guidance: Option<GuidanceArg>,
+}
+
+/// Guidance on the command line.
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum GuidanceArg {
+    /// Purely reactive (the paper).
+    None,
+    /// Shortest path over the known obstacles (tangent graph).
+    Roadmap,
 }
 
 impl ConfigArg {
     pub(crate) fn load(&self) -> Result<Config> {
         let base = Config::preset(self.preset.into());
-        match &self.config {
-            Some(path) => Ok(Config::load_over(path, &base)?),
-            None => Ok(base),
+        let mut config = match &self.config {
+            Some(path) => Config::load_over(path, &base)?,
+            None => base,
+        };
+        if let Some(g) = self.guidance {
+            config.guidance.mode = match g {
+                GuidanceArg::None => hybridnav::guidance::GuidanceMode::None,
+                GuidanceArg::Roadmap => hybridnav::guidance::GuidanceMode::Roadmap,
+            };
         }
+        Ok(config)
     }
 
     /// The preset's name, for reports and replay lines.

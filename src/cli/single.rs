@@ -104,8 +104,18 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
     if let Some(path) = &args.plot {
         let title =
             format!("{label}: {} / {} — {}, {}", report.controller, report.selection, report.outcome, report.verdict);
-        let svg =
-            hybridnav::output::plot::plot_run(&map, &records, c.robot.body_radius, c.selection.safety_margin, &title)?;
+        let planned = (c.guidance.mode == hybridnav::guidance::GuidanceMode::Roadmap)
+            .then(|| hybridnav::guidance::shortest_path(&map, c).ok())
+            .flatten()
+            .map(|(_, line)| line);
+        let svg = hybridnav::output::plot::plot_run(
+            &map,
+            &records,
+            planned.as_ref().map(|l| l.points()),
+            c.robot.body_radius,
+            c.selection.safety_margin,
+            &title,
+        )?;
         write_file(path, svg.as_bytes())?;
     }
     if args.json {
@@ -138,7 +148,19 @@ pub(crate) fn check_command(args: CheckArgs) -> Result<ExitCode> {
         map.obstacles.len(),
         sizes.values().filter(|&&n| n > 1).count(),
     ))?;
-    Ok(ExitCode::SUCCESS)
+    // Reachability for the robot's disc, whatever the guidance mode: the tangent graph's answer.
+    match hybridnav::guidance::shortest_path(&map, &config) {
+        Ok((plan, _)) => {
+            emit(&format!("{label}: reachable, shortest path {:.4} m for the robot's disc with clearance δ\n", plan.length))?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Err(_) => {
+            emit(&format!(
+                "{label}: unreachable: no path from start to target for a disc of radius {rr} m with clearance {delta} m\n"
+            ))?;
+            Ok(ExitCode::from(1))
+        }
+    }
 }
 
 pub(crate) fn surface_command(args: SurfaceArgs) -> Result<ExitCode> {

@@ -26,10 +26,12 @@ fn circle_points(cx: Real, cy: Real, r: Real) -> Vec<(Real, Real)> {
 }
 
 /// The map (obstacles filled, their convergence circles Rc = Rr + Ro + δ outlined), start,
-/// target and the robot's path coloured by mode (blue attraction, orange avoidance), as SVG.
+/// target and the robot's path coloured by mode (blue attraction, orange avoidance), and the
+/// planned path under guidance (dashed green) when given, as SVG.
 pub fn plot_run(
     map: &Map,
     records: &[StepRecord],
+    planned: Option<&[crate::math::Vec2]>,
     body_radius: Real,
     safety_margin: Real,
     title: &str,
@@ -73,6 +75,12 @@ pub fn plot_run(
                 .map_err(err)?;
             chart
                 .draw_series(LineSeries::new(circle_points(o.x, o.y, rc), RGBColor(200, 60, 60).stroke_width(1)))
+                .map_err(err)?;
+        }
+        if let Some(points) = planned {
+            let style = RGBColor(20, 150, 60).stroke_width(1);
+            chart
+                .draw_series(DashedLineSeries::new(points.iter().map(|p| (p.x, p.y)), 4, 3, style))
                 .map_err(err)?;
         }
         let mut segment: Vec<(Real, Real)> = Vec::new();

@@ -3,6 +3,7 @@
 use crate::config::Config;
 use crate::controller::ObstacleSet;
 use crate::controller::{ControlOutput, Controller, ControllerKind, Mode};
+use crate::guidance::{Guide, GuidanceMode};
 use crate::math::{ParamError, check_finite, check_positive, check_range};
 use crate::math::{Pose, Real};
 use crate::paper::action_selection::SelectionRule;
@@ -65,16 +66,20 @@ pub enum Outcome {
     Timeout,
     /// The best distance improved by less than `stuck_progress` over `stuck_window`.
     Stuck,
+    /// Guidance found no path for the robot's disc with clearance δ: ended before the first
+    /// step.
+    Unreachable,
 }
 
 impl Outcome {
-    /// `"reached"`, `"collision"`, `"timeout"` or `"stuck"`.
+    /// `"reached"`, `"collision"`, `"timeout"`, `"stuck"` or `"unreachable"`.
     pub fn label(self) -> &'static str {
         match self {
             Outcome::Reached => "reached",
             Outcome::Collision => "collision",
             Outcome::Timeout => "timeout",
             Outcome::Stuck => "stuck",
+            Outcome::Unreachable => "unreachable",
         }
     }
 }
@@ -119,6 +124,15 @@ pub struct EpisodeResult {
     pub mean_tracking_error_m: Real,
     /// Mean wall-clock time of one controller step \[ns\] (not deterministic).
     pub controller_step_ns: Real,
+    /// Wall-clock time spent planning, replans included \[ms\] (0 without guidance; not
+    /// deterministic).
+    pub planning_ms: Real,
+    /// Length of the first planned path \[m\] (0 without guidance).
+    pub planned_length_m: Real,
+    /// Replans during the run.
+    pub replans: u32,
+    /// Wall-clock time of the whole run, planning included \[ms\] (not deterministic).
+    pub wall_ms: Real,
     /// The clearance certificate.
     pub certificate: CertificateReport,
 }
@@ -218,11 +232,20 @@ fn drive<P: Plant>(
     controller: &mut dyn Controller,
     mut observe: impl FnMut(&StepRecord),
 ) -> EpisodeResult {
+    let began = Instant::now();
     let c = &settings.config;
     let rr = c.robot.body_radius;
     let target = map.target.to_vec();
     let obstacles = ObstacleSet::for_map(map, c);
     let mut certificate = Certificate::new(&map.obstacles, rr, c.selection.safety_margin, map.start.position());
+    let mut guide = match c.guidance.mode {
+        GuidanceMode::None => None,
+        GuidanceMode::Roadmap => match Guide::new(map, &obstacles, c) {
+            Ok(guide) => Some(guide),
+            Err((_, spent)) => return unreachable(plant.pose(), target, spent, &certificate),
+        },
+    };
+    let planned_length = guide.as_ref().map_or(0.0, |g| g.plan().length);
     let dt = plant.time_step();
     let mut disturbance = Disturbance::new(&c.disturbance, settings.noise_seed);
     let period = c.disturbance.control_period.map_or(1, |p| ((p / dt).round() as usize).max(1));
@@ -230,7 +253,8 @@ fn drive<P: Plant>(
     let stuck_steps = ((c.episode.stuck_window / dt).round() as usize).max(1);
 
     let mut pose = plant.pose();
-    let mut best = (pose.position() - target).norm();
+    // Progress is the distance to go: along the path under guidance, else straight.
+    let mut best = guide.as_ref().map_or((pose.position() - target).norm(), Guide::remaining);
     let mut best_at_checkpoint = best;
     let mut path_length = 0.0;
     let (mut activations, mut switches) = (0, 0);
@@ -242,7 +266,7 @@ fn drive<P: Plant>(
     let mut steps = 0;
     let outcome = loop {
         let distance = (pose.position() - target).norm();
-        best = best.min(distance);
+        best = best.min(guide.as_ref().map_or(distance, Guide::remaining));
         // The certificate first: a step that touched an obstacle on its way to the goal ends
         // the run as a collision, never as `reached`.
         if certificate.report().verdict == Verdict::Collision && c.episode.stop_on_collision {
@@ -264,8 +288,21 @@ fn drive<P: Plant>(
             Some(held) if steps % period != 0 => held,
             _ => {
                 let seen = disturbance.measure(pose);
+                let aim = match guide.as_mut() {
+                    None => target,
+                    Some(g) => {
+                        let replans = g.replans();
+                        let aim = g.aim(seen.position(), dt * period as Real);
+                        if g.replans() != replans {
+                            // A new path restarts the progress count.
+                            best = g.remaining();
+                            best_at_checkpoint = best;
+                        }
+                        aim
+                    }
+                };
                 let started = Instant::now();
-                let control = controller.step(seen, target, &obstacles, dt * period as Real);
+                let control = controller.step(seen, aim, &obstacles, dt * period as Real);
                 controller_ns += started.elapsed().as_nanos();
                 control
             }
@@ -314,6 +351,33 @@ fn drive<P: Plant>(
         max_tracking_error_m: max_tracking,
         mean_tracking_error_m: if tracking_steps > 0 { tracking_sum / tracking_steps as Real } else { 0.0 },
         controller_step_ns: if steps > 0 { controller_ns as Real * period as Real / steps as Real } else { 0.0 },
+        planning_ms: guide.as_ref().map_or(0.0, |g| g.planning_time().as_secs_f64() * 1e3),
+        planned_length_m: planned_length,
+        replans: guide.as_ref().map_or(0, Guide::replans),
+        wall_ms: began.elapsed().as_secs_f64() * 1e3,
+        certificate: *certificate.report(),
+    }
+}
+
+/// The result of a run whose target no path reaches: no step taken.
+fn unreachable(pose: Pose, target: crate::math::Vec2, spent: std::time::Duration, certificate: &Certificate) -> EpisodeResult {
+    EpisodeResult {
+        outcome: Outcome::Unreachable,
+        sim_time_s: 0.0,
+        steps: 0,
+        path_length_m: 0.0,
+        final_distance_m: (pose.position() - target).norm(),
+        final_pose: pose,
+        avoidance_activations: 0,
+        mode_switches: 0,
+        max_wheel_accel: 0.0,
+        max_tracking_error_m: 0.0,
+        mean_tracking_error_m: 0.0,
+        controller_step_ns: 0.0,
+        planning_ms: spent.as_secs_f64() * 1e3,
+        planned_length_m: 0.0,
+        replans: 0,
+        wall_ms: spent.as_secs_f64() * 1e3,
         certificate: *certificate.report(),
     }
 }

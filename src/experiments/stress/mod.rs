@@ -42,6 +42,19 @@ pub struct EpisodeRecord {
     pub mean_tracking_error_m: f64,
     /// Mean controller step \[ns\] (wall clock: not part of determinism).
     pub controller_step_ns: f64,
+    /// Wall-clock planning time under guidance \[ms\] (0 without; not part of determinism).
+    #[serde(default)]
+    pub planning_ms: f64,
+    /// Length of the planned path under guidance \[m\] (0 without).
+    #[serde(default)]
+    pub planned_length_m: f64,
+    /// Replans under guidance.
+    #[serde(default)]
+    pub replans: u32,
+    /// Wall-clock time of the whole episode, planning included \[ms\] (not part of
+    /// determinism).
+    #[serde(default)]
+    pub wall_ms: f64,
     /// The map file, for a batch over a map set.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub map: Option<String>,
@@ -66,6 +79,10 @@ impl EpisodeRecord {
             max_tracking_error_m: r.max_tracking_error_m,
             mean_tracking_error_m: r.mean_tracking_error_m,
             controller_step_ns: r.controller_step_ns,
+            planning_ms: r.planning_ms,
+            planned_length_m: r.planned_length_m,
+            replans: r.replans,
+            wall_ms: r.wall_ms,
             map: None,
             barn_metric: map
                 .barn

@@ -49,6 +49,9 @@ pub struct Summary {
     pub timeouts: usize,
     /// Outcome `stuck`.
     pub stuck: usize,
+    /// Outcome `unreachable` (guidance found no path).
+    #[serde(default)]
+    pub unreachable: usize,
     /// reached / maps.
     pub success_rate: f64,
     /// Path length \[m\], reached runs.
@@ -63,6 +66,10 @@ pub struct Summary {
     pub mean_tracking_error_m: Distribution,
     /// Mean controller step \[ns\] per episode (wall clock).
     pub controller_step_ns: Distribution,
+    /// Planning time per episode \[ms\] and its share of the episodes' wall time, under
+    /// guidance (`None`: no episode planned). Wall clock.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planning: Option<PlanningCost>,
     /// Mean of BARN's metric over the episodes on BARN maps (`None`: none).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub barn_metric_mean: Option<f64>,
@@ -81,6 +88,7 @@ impl Summary {
             margin_runs: count(&|e| e.verdict == Verdict::Margin),
             timeouts: count(&|e| e.outcome == Outcome::Timeout),
             stuck: count(&|e| e.outcome == Outcome::Stuck),
+            unreachable: count(&|e| e.outcome == Outcome::Unreachable),
             success_rate: if episodes.is_empty() { 0.0 } else { reached as f64 / episodes.len() as f64 },
             path_length_m: Distribution::of(ok.iter().map(|e| e.path_length_m).collect()),
             sim_time_s: Distribution::of(ok.iter().map(|e| e.sim_time_s).collect()),
@@ -90,11 +98,39 @@ impl Summary {
                 episodes.iter().filter(|e| e.mean_tracking_error_m > 0.0).map(|e| e.mean_tracking_error_m).collect(),
             ),
             controller_step_ns: Distribution::of(episodes.iter().map(|e| e.controller_step_ns).collect()),
+            planning: PlanningCost::of(episodes),
             barn_metric_mean: {
                 let metrics: Vec<f64> = episodes.iter().filter_map(|e| e.barn_metric).collect();
                 (!metrics.is_empty()).then(|| metrics.iter().sum::<f64>() / metrics.len() as f64)
             },
         }
+    }
+}
+
+/// What guidance's planning cost (wall clock).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlanningCost {
+    /// Planning time per episode, replans included \[ms\].
+    pub per_episode_ms: Distribution,
+    /// Σ planning time / Σ episode wall time.
+    pub share_of_wall_time: f64,
+    /// Replans over all episodes.
+    pub replans: u64,
+}
+
+impl PlanningCost {
+    fn of(episodes: &[EpisodeRecord]) -> Option<Self> {
+        let planned: Vec<&EpisodeRecord> = episodes.iter().filter(|e| e.planning_ms > 0.0).collect();
+        if planned.is_empty() {
+            return None;
+        }
+        let wall: f64 = planned.iter().map(|e| e.wall_ms).sum();
+        let planning: f64 = planned.iter().map(|e| e.planning_ms).sum();
+        Some(Self {
+            per_episode_ms: Distribution::of(planned.iter().map(|e| e.planning_ms).collect()),
+            share_of_wall_time: if wall > 0.0 { planning / wall } else { 0.0 },
+            replans: planned.iter().map(|e| e.replans as u64).sum(),
+        })
     }
 }
 
@@ -383,8 +419,14 @@ impl StressReport {
         r.episodes_per_s = 0.0;
         r.wall_time_s = 0.0;
         r.summary.controller_step_ns = Distribution::default();
+        if let Some(p) = r.summary.planning.as_mut() {
+            p.per_episode_ms = Distribution::default();
+            p.share_of_wall_time = 0.0;
+        }
         for e in r.episodes.iter_mut().chain(r.compare_episodes.iter_mut()) {
             e.controller_step_ns = 0.0;
+            e.planning_ms = 0.0;
+            e.wall_ms = 0.0;
         }
         r
     }
@@ -426,6 +468,17 @@ impl StressReport {
         }
         if !self.unloaded.is_empty() {
             text.push_str(&format!("\n  {} maps did not load (see stderr or `unloaded`)", self.unloaded.len()));
+        }
+        if s.unreachable > 0 {
+            text.push_str(&format!("\n  unreachable {} (no path for the robot's disc)", s.unreachable));
+        }
+        if let Some(p) = &s.planning {
+            text.push_str(&format!(
+                "\n  planning: {}, {:.2} % of episode wall time, {} replans",
+                d(&p.per_episode_ms, "ms", 1.0, 3),
+                100.0 * p.share_of_wall_time,
+                p.replans
+            ));
         }
         if let Some(m) = s.barn_metric_mean {
             let worlds = self.episodes.iter().filter(|e| e.barn_metric.is_some()).count();

@@ -1,0 +1,272 @@
+//! Global guidance (`guidance: roadmap`): a shortest path over the known obstacles, followed by
+//! handing the paper's controller a carrot that moves along it.
+//!
+//! NOTE: why. The hybrid controller is purely reactive: where overlapping convergence circles
+//! form a wall or a notch it orbits or stops (dense clutter and BARN end `stuck` in a few per
+//! cent of maps). Navigation stacks pair a local controller with a global planner; this is that
+//! pairing, off by default so that the paper's reactive behaviour stays the subject of the
+//! default runs. Measured effect: the README's guidance table.
+//!
+//! # How the paper's controller is fed
+//! The controller is unchanged and sees only a moving target, the carrot: the point
+//! `look_ahead` metres further along the path than the robot's projection on it (the target
+//! itself near the end). So the fuzzy attraction steers to the carrot, action selection tests
+//! the line (l) from the robot to the carrot, and eq. (9) picks the limit-cycle direction in
+//! the frame whose X axis points at the carrot. The rule this gives: where the path is locally
+//! straight past an obstacle, the carrot lies on the side of the obstacle's centre that the
+//! path passes, so eq. (9) turns the robot round the obstacle on the path's side. The safety
+//! filter and the certificate are unchanged.
+//!
+//! # Planning and replanning
+//! Once per map, [`TangentGraph`] plans the exact shortest path of the robot's centre outside
+//! every convergence circle grown by `margin` (clearance ≥ δ + margin), or proves there is
+//! none: the run then ends at once as `unreachable`. An endpoint inside a grown disc shrinks
+//! that disc to pass just inside it, never below contact. The guide replans from the robot
+//! when it strays more than `replan_distance` from the path or makes no progress along it for
+//! `replan_after` seconds, at most `max_replans` times; the path that cannot be replanned is
+//! kept.
+
+mod disc_grid;
+mod path;
+mod tangent_graph;
+
+pub use disc_grid::Disc;
+pub use path::Polyline;
+pub use tangent_graph::{Piece, PlannedPath, TangentGraph, distance_to_segment};
+
+use crate::config::Config;
+use crate::controller::ObstacleSet;
+use crate::math::{ParamError, Real, Vec2, check_non_negative, check_positive, check_range};
+use crate::scenario::Map;
+use serde::{Deserialize, Serialize};
+use std::time::{Duration, Instant};
+
+/// Whether a global path guides the controller.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum GuidanceMode {
+    /// Purely reactive: the controller heads for the target (the paper).
+    #[default]
+    None,
+    /// A tangent-graph path over the known obstacles, followed through a carrot.
+    Roadmap,
+}
+
+impl GuidanceMode {
+    /// `"none"` or `"roadmap"`.
+    pub fn label(self) -> &'static str {
+        match self {
+            GuidanceMode::None => "none",
+            GuidanceMode::Roadmap => "roadmap",
+        }
+    }
+}
+
+/// The config's `guidance` section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GuidanceParams {
+    /// `none` (default) or `roadmap`.
+    pub mode: GuidanceMode,
+    /// How far along the path ahead of the robot the carrot sits at most \[m\]: halved while
+    /// a grown disc hides it from the robot.
+    pub look_ahead: Real,
+    /// The carrot's least look-ahead, kept even when hidden \[m\].
+    pub min_look_ahead: Real,
+    /// Clearance the plan keeps beyond δ \[m\].
+    pub margin: Real,
+    /// Replan when the robot is farther than this from the path \[m\].
+    pub replan_distance: Real,
+    /// Replan after this long without progress along the path \[s\].
+    pub replan_after: Real,
+    /// Most replans in one episode.
+    pub max_replans: u32,
+}
+
+impl Default for GuidanceParams {
+    fn default() -> Self {
+        Self {
+            mode: GuidanceMode::None,
+            look_ahead: 0.4,
+            min_look_ahead: 0.1,
+            margin: 0.0,
+            replan_distance: 0.05,
+            replan_after: 5.0,
+            max_replans: 20,
+        }
+    }
+}
+
+impl GuidanceParams {
+    /// Distances and times finite and > 0, margin ≥ 0.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_positive("guidance.min_look_ahead", self.min_look_ahead)?;
+        check_range("guidance.look_ahead", self.look_ahead, self.min_look_ahead, 1e6)?;
+        check_non_negative("guidance.margin", self.margin)?;
+        check_positive("guidance.replan_distance", self.replan_distance)?;
+        check_positive("guidance.replan_after", self.replan_after)
+    }
+}
+
+/// Progress along the path this much counts as progress \[m\].
+const PROGRESS: Real = 0.005;
+
+/// The path a run follows and the robot's place on it.
+#[derive(Debug, Clone)]
+pub struct Guide {
+    params: GuidanceParams,
+    /// The contact radii (Rr + Ro) a disc may shrink to.
+    contact: Vec<Real>,
+    graph: TangentGraph,
+    target: Vec2,
+    plan: PlannedPath,
+    line: Polyline,
+    along: Real,
+    best_along: Real,
+    stalled_for: Real,
+    replans: u32,
+    planning: Duration,
+}
+
+/// The target cannot be reached by the robot's disc with clearance δ.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Unreachable;
+
+impl Guide {
+    /// Plans `map` from its start to its target among `obstacles` (whose convergence radii it
+    /// grows by `margin`).
+    pub fn new(map: &Map, obstacles: &ObstacleSet, config: &Config) -> Result<Self, (Unreachable, Duration)> {
+        let started = Instant::now();
+        let params = config.guidance.clone();
+        let rr = config.robot.body_radius;
+        let discs: Vec<Disc> = obstacles
+            .obstacles()
+            .iter()
+            .enumerate()
+            .map(|(i, o)| Disc { centre: o.centre(), radius: obstacles.convergence_radius(i) + params.margin })
+            .collect();
+        let contact: Vec<Real> = obstacles.obstacles().iter().map(|o| o.radius + rr).collect();
+        let target = map.target.to_vec();
+        let start = map.start.position();
+        let discs = fitted(&discs, &contact, target).unwrap_or(discs);
+        let graph = TangentGraph::new(discs.clone());
+        let Some(plan) = plan_from(&graph, &contact, start, target) else {
+            return Err((Unreachable, started.elapsed()));
+        };
+        let line = Polyline::new(&plan, start);
+        Ok(Self {
+            params,
+            contact,
+            graph,
+            target,
+            plan,
+            line,
+            along: 0.0,
+            best_along: 0.0,
+            stalled_for: 0.0,
+            replans: 0,
+            planning: started.elapsed(),
+        })
+    }
+
+    /// The path being followed.
+    pub fn plan(&self) -> &PlannedPath {
+        &self.plan
+    }
+
+    /// Wall-clock time spent planning so far (not deterministic).
+    pub fn planning_time(&self) -> Duration {
+        self.planning
+    }
+
+    /// Replans so far.
+    pub fn replans(&self) -> u32 {
+        self.replans
+    }
+
+    /// The path length left after the robot's projection \[m\].
+    pub fn remaining(&self) -> Real {
+        self.line.length() - self.along
+    }
+
+    /// The carrot for a robot at `position`, `dt` after the last call: advances the
+    /// projection, replans when due. Allocates only when it replans.
+    pub fn aim(&mut self, position: Vec2, dt: Real) -> Vec2 {
+        let window = self.along + 2.0 * self.params.min_look_ahead + self.params.replan_distance;
+        let (along, off) = self.line.project(position, self.along, window);
+        self.along = along;
+        if along > self.best_along + PROGRESS {
+            self.best_along = along;
+            self.stalled_for = 0.0;
+        } else {
+            self.stalled_for += dt;
+        }
+        let due = off > self.params.replan_distance || self.stalled_for > self.params.replan_after;
+        if due && self.replans < self.params.max_replans {
+            self.replan(position);
+        }
+        // The target itself once the robot sees it (the shortest path from here is then the
+        // straight line); else the farthest of look_ahead, ½, ¼ … of it (down to min_look_ahead) whose carrot the
+        // robot sees past every grown disc: no corner cut where the path turns.
+        if self.graph.segment_free(position, self.target, [u32::MAX; 2]) {
+            return self.target;
+        }
+        let mut reach = self.params.look_ahead;
+        loop {
+            let carrot = self.carrot(self.along + reach);
+            let last = reach * 0.5 < self.params.min_look_ahead;
+            if last || self.graph.segment_free(position, carrot, [u32::MAX; 2]) {
+                return carrot;
+            }
+            reach *= 0.5;
+        }
+    }
+
+    fn carrot(&self, along: Real) -> Vec2 {
+        if along >= self.line.length() { self.target } else { self.line.point_at(along) }
+    }
+
+    fn replan(&mut self, position: Vec2) {
+        let started = Instant::now();
+        self.replans += 1;
+        self.stalled_for = 0.0;
+        if let Some(plan) = plan_from(&self.graph, &self.contact, position, self.target) {
+            self.line = Polyline::new(&plan, position);
+            self.plan = plan;
+            self.along = 0.0;
+            self.best_along = 0.0;
+        }
+        self.planning += started.elapsed();
+    }
+}
+
+/// The shortest path of `map` under `config` (the one guidance follows first) and its
+/// polyline, or [`Unreachable`].
+pub fn shortest_path(map: &Map, config: &Config) -> Result<(PlannedPath, Polyline), Unreachable> {
+    let guide = Guide::new(map, &ObstacleSet::for_map(map, config), config).map_err(|(u, _)| u)?;
+    Ok((guide.plan, guide.line))
+}
+
+/// The shortest path from `from` to `to` on `graph`, with the discs that hold `from` first
+/// shrunk to let it out (a replan from a robot inside a convergence circle).
+fn plan_from(graph: &TangentGraph, contact: &[Real], from: Vec2, to: Vec2) -> Option<PlannedPath> {
+    match fitted(graph.discs(), contact, from) {
+        Some(discs) => TangentGraph::new(discs).plan(from, to),
+        None => graph.plan(from, to),
+    }
+}
+
+/// `discs` with each one that holds `point` shrunk to pass just inside it (never below its
+/// `contact` radius); `None` when no disc holds it.
+fn fitted(discs: &[Disc], contact: &[Real], point: Vec2) -> Option<Vec<Disc>> {
+    let holds = |d: &Disc| (point - d.centre).norm() < d.radius;
+    if !discs.iter().any(holds) {
+        return None;
+    }
+    let shrink = |(d, &floor): (&Disc, &Real)| {
+        let gap = (point - d.centre).norm();
+        let radius = if gap < d.radius { (gap * (1.0 - 1e-9)).max(floor) } else { d.radius };
+        Disc { centre: d.centre, radius }
+    };
+    Some(discs.iter().zip(contact).map(shrink).collect())
+}
