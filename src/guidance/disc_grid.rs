@@ -72,10 +72,13 @@ impl DiscGrid {
         grid
     }
 
+    /// The cell of `p`. Truncation, not floor: the same for points in the box, and a point
+    /// within one cell left of or below it maps to the edge cell, which holds no disc that
+    /// could contain it (every disc lies in the box) — a harmless superset.
     #[inline]
     fn coords(&self, p: Vec2) -> (i64, i64) {
         let q = (p - self.origin) / self.cell;
-        (q.x.floor() as i64, q.y.floor() as i64)
+        (q.x as i64, q.y as i64)
     }
 
     /// The part of `a`–`b` inside the grid's box (Liang–Barsky), if any.
@@ -114,7 +117,7 @@ impl DiscGrid {
     #[inline]
     pub(crate) fn any_near_point(&self, p: Vec2, mut visit: impl FnMut(usize) -> bool) -> bool {
         let (x, y) = self.coords(p);
-        self.cell_items(x, y).iter().chain(&self.big).any(|&i| visit(i as usize))
+        self.cell_items(x, y).iter().any(|&i| visit(i as usize)) || self.big.iter().any(|&i| visit(i as usize))
     }
 
     /// Calls `visit` with every disc listed in the cells of the box `lo`–`hi` (a disc may come

@@ -19,7 +19,8 @@
 use super::disc_grid::{Disc, DiscGrid};
 use crate::math::{Real, Vec2};
 use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap};
+use rustc_hash::FxHashMap;
+use std::collections::BinaryHeap;
 use std::f64::consts::TAU;
 
 /// One piece of a planned path.
@@ -222,7 +223,7 @@ struct Search<'a> {
     start: Vec2,
     goal: Vec2,
     nodes: Vec<Node>,
-    keys: HashMap<Key, u32>,
+    keys: FxHashMap<Key, u32>,
     rings: Vec<Option<Ring>>,
     cost: Vec<Real>,
     /// (parent, how: 0 segment, +1 arc counter-clockwise, −1 arc clockwise).
@@ -239,7 +240,7 @@ impl<'a> Search<'a> {
             start,
             goal,
             nodes: vec![endpoint(start), endpoint(goal)],
-            keys: HashMap::new(),
+            keys: FxHashMap::default(),
             rings: vec![None; graph.discs.len()],
             cost: vec![0.0, Real::INFINITY],
             parent: vec![(START, 0), (START, 0)],
@@ -354,6 +355,24 @@ impl<'a> Search<'a> {
     fn build_ring(&mut self, i: u32) -> Ring {
         let g = self.graph;
         let me = g.discs[i as usize];
+        // The discs overlapping this one's boundary: the only ones a point on it can be inside.
+        let mut near: Vec<u32> = Vec::new();
+        let reach = Vec2::repeat(me.radius);
+        g.grid.for_each_in_box(me.centre - reach, me.centre + reach, |k| {
+            let o = g.discs[k];
+            let d = (o.centre - me.centre).norm();
+            if k as u32 != i && d < me.radius + o.radius - EPS && d + o.radius > me.radius + EPS {
+                near.push(k as u32);
+            }
+        });
+        near.sort_unstable();
+        near.dedup();
+        let on_free_boundary = |p: Vec2, other: u32| {
+            near.iter().all(|&k| {
+                let o = g.discs[k as usize];
+                k == other || (p - o.centre).norm_squared() >= (o.radius - EPS).max(0.0).powi(2)
+            })
+        };
         let mut found: Vec<u32> = Vec::new();
         for j in 0..g.discs.len() as u32 {
             if j == i || g.inside[j as usize] {
@@ -363,8 +382,7 @@ impl<'a> Search<'a> {
             for kind in 0..4u8 {
                 let Some((p_lo, p_hi)) = bitangent(g.discs[lo as usize], g.discs[hi as usize], kind) else { continue };
                 let (mine, theirs) = if i == lo { (p_lo, p_hi) } else { (p_hi, p_lo) };
-                if !g.point_free(mine, [lo, hi]) || !g.point_free(theirs, [lo, hi]) || !g.segment_free(p_lo, p_hi, [lo, hi])
-                {
+                if !on_free_boundary(mine, j) || !g.point_free(theirs, [lo, hi]) || !g.segment_free(p_lo, p_hi, [lo, hi]) {
                     continue;
                 }
                 let (key_lo, key_hi) = ((lo, hi, kind * 2), (lo, hi, kind * 2 + 1));
@@ -384,15 +402,13 @@ impl<'a> Search<'a> {
         found.sort_by(|&a, &b| self.nodes[a as usize].angle.total_cmp(&self.nodes[b as usize].angle).then(a.cmp(&b)));
         found.dedup();
         // Covered arcs: the parts of this circle inside a neighbour, by their middle angles.
-        let mut covered: Vec<Real> = Vec::new();
-        let reach = Vec2::repeat(me.radius);
-        g.grid.for_each_in_box(me.centre - reach, me.centre + reach, |k| {
-            let o = g.discs[k];
-            let d = (o.centre - me.centre).norm();
-            if k as u32 != i && d < me.radius + o.radius - EPS && d + o.radius > me.radius + EPS {
-                covered.push((o.centre.y - me.centre.y).atan2(o.centre.x - me.centre.x));
-            }
-        });
+        let covered: Vec<Real> = near
+            .iter()
+            .map(|&k| {
+                let o = g.discs[k as usize].centre;
+                (o.y - me.centre.y).atan2(o.x - me.centre.x)
+            })
+            .collect();
         let angles: Vec<Real> = found.iter().map(|&id| self.nodes[id as usize].angle).collect();
         let n = found.len();
         let arc_free = (0..n)
