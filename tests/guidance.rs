@@ -69,7 +69,8 @@ fn grid_astar(discs: &[Disc], start: Vec2, goal: Vec2, cell: Real) -> Option<Rea
     let ((sx, sy), (gx, gy)) = (snap(start), snap(goal));
     let leg = |a: Vec2, b: Vec2| (a - b).norm();
     // The legs from the real endpoints to their cells must be free too.
-    let clear = |a: Vec2, b: Vec2| discs.iter().all(|d| hybridnav::guidance::distance_to_segment(d.centre, a, b) >= d.radius);
+    let clear =
+        |a: Vec2, b: Vec2| discs.iter().all(|d| hybridnav::guidance::distance_to_segment(d.centre, a, b) >= d.radius);
     if !free[(sy * n + sx) as usize] || !free[(gy * n + gx) as usize] {
         return None;
     }
@@ -182,7 +183,11 @@ fn tangent_graph_arcs_do_not_pass_under_an_overlapping_disc() {
     let (clearance, gap) = brute_force(&plan, &discs, start, goal);
     assert!(clearance > -1e-7, "the path enters a disc by {}", -clearance);
     assert!(gap < 1e-9);
-    let top = plan.pieces.iter().flat_map(|p| [p.point_at(0.0), p.point_at(0.5), p.point_at(1.0)]).fold(0.0, |m: Real, p| m.max(p.y));
+    let top = plan
+        .pieces
+        .iter()
+        .flat_map(|p| [p.point_at(0.0), p.point_at(0.5), p.point_at(1.0)])
+        .fold(0.0, |m: Real, p| m.max(p.y));
     assert!(top > 0.27, "the path climbs over the small disc ({top})");
 }
 
@@ -195,7 +200,13 @@ fn ring_map() -> Map {
             Obstacle::new(0.6 + 0.15 * a.cos(), 0.5 + 0.15 * a.sin(), 0.02)
         })
         .collect();
-    Map { name: Some("ring".into()), start: Pose::new(0.0, 0.0, 0.0), target: Point { x: 0.6, y: 0.5 }, obstacles, barn: None }
+    Map {
+        name: Some("ring".into()),
+        start: Pose::new(0.0, 0.0, 0.0),
+        target: Point { x: 0.6, y: 0.5 },
+        obstacles,
+        barn: None,
+    }
 }
 
 /// A target enclosed by a ring of overlapping convergence circles is `unreachable` at once
@@ -243,7 +254,12 @@ fn guidance_finishes_a_barn_world_the_reactive_controller_does_not() {
     assert_eq!(result.outcome, Outcome::Reached);
     assert_ne!(result.verdict(), Verdict::Collision);
     assert!(result.planned_length_m > 1.0);
-    assert!(result.path_length_m < 1.1 * result.planned_length_m, "{} vs {}", result.path_length_m, result.planned_length_m);
+    assert!(
+        result.path_length_m < 1.1 * result.planned_length_m,
+        "{} vs {}",
+        result.path_length_m,
+        result.planned_length_m
+    );
 }
 
 /// Dense generated clutter, guided: every map reached without collision, the same way twice.
@@ -260,4 +276,36 @@ fn guided_dense_clutter_is_reached_and_deterministic() {
         assert_ne!(a.verdict(), Verdict::Collision, "seed {seed}");
         assert_eq!((a.steps, a.path_length_m.to_bits(), a.replans), (b.steps, b.path_length_m.to_bits(), b.replans));
     }
+}
+
+/// A plan that runs out of its budget is undecided, not `unreachable`: the run goes on
+/// reactive (and reaches the target on a map the reactive controller finishes), and `check`
+/// says undecided with exit 0.
+#[test]
+fn a_spent_planning_budget_leaves_the_run_reactive() {
+    let map = load("barn/barn-0.ron");
+    let mut config = guided();
+    config.guidance.budget = 500;
+    assert_eq!(shortest_path(&map, &config).err(), Some(hybridnav::guidance::NoPlan::Budget));
+    let starved = run_map(&map, &RunSettings::new(config, None, ControllerKind::Hybrid), |_| {});
+    let reactive = run_map(&map, &RunSettings::new(Config::default(), None, ControllerKind::Hybrid), |_| {});
+    assert_eq!(starved.outcome, Outcome::Reached);
+    assert_eq!((starved.steps, starved.planned_length_m), (reactive.steps, 0.0));
+    assert!(starved.planning_ms > 0.0);
+
+    let dir = std::env::temp_dir().join(format!("hybridnav-guidance-budget-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cfg = dir.join("starved.ron");
+    std::fs::write(&cfg, "(guidance: (budget: 500))").unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hybridnav"))
+        .args([
+            "check",
+            crate::common::map_path("barn/barn-0.ron").to_str().unwrap(),
+            "--config",
+            cfg.to_str().unwrap(),
+        ])
+        .output()
+        .expect("binary runs");
+    assert_eq!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("undecided"));
 }

@@ -151,14 +151,24 @@ pub(crate) fn check_command(args: CheckArgs) -> Result<ExitCode> {
     // Reachability for the robot's disc, whatever the guidance mode: the tangent graph's answer.
     match hybridnav::guidance::shortest_path(&map, &config) {
         Ok((plan, _)) => {
-            emit(&format!("{label}: reachable, shortest path {:.4} m for the robot's disc with clearance δ\n", plan.length))?;
+            emit(&format!(
+                "{label}: reachable, shortest path {:.4} m for the robot's disc with clearance δ\n",
+                plan.length
+            ))?;
             Ok(ExitCode::SUCCESS)
         }
-        Err(_) => {
+        Err(hybridnav::guidance::NoPlan::Unreachable) => {
             emit(&format!(
                 "{label}: unreachable: no path from start to target for a disc of radius {rr} m with clearance {delta} m\n"
             ))?;
             Ok(ExitCode::from(1))
+        }
+        Err(hybridnav::guidance::NoPlan::Budget) => {
+            emit(&format!(
+                "{label}: reachability undecided: the planner spent its budget of {} work units (guidance.budget)\n",
+                config.guidance.budget
+            ))?;
+            Ok(ExitCode::SUCCESS)
         }
     }
 }

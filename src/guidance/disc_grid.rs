@@ -50,7 +50,15 @@ impl DiscGrid {
         }
         let nx = (span.x / cell).floor() as i64 + 1;
         let ny = (span.y / cell).floor() as i64 + 1;
-        let mut grid = Self { origin: lo, cell, nx, ny, starts: vec![0; (nx * ny) as usize + 1], items: Vec::new(), big: Vec::new() };
+        let mut grid = Self {
+            origin: lo,
+            cell,
+            nx,
+            ny,
+            starts: vec![0; (nx * ny) as usize + 1],
+            items: Vec::new(),
+            big: Vec::new(),
+        };
         let mut lists: Vec<Vec<u32>> = vec![Vec::new(); (nx * ny) as usize];
         for (i, d) in discs.iter().enumerate() {
             let (x0, y0) = grid.coords(d.centre - Vec2::repeat(d.radius));
@@ -134,12 +142,13 @@ impl DiscGrid {
     }
 
     /// Calls `visit` with every disc that could meet the segment `a`–`b`, cell by cell along it
-    /// (a disc may come more than once); stops and returns true as soon as `visit` does.
-    pub(crate) fn any_near_segment(&self, a: Vec2, b: Vec2, mut visit: impl FnMut(usize) -> bool) -> bool {
+    /// (a disc may come more than once); stops and returns true as soon as `visit` does. Also
+    /// returns the cells walked (a deterministic measure of the cost).
+    pub(crate) fn any_near_segment(&self, a: Vec2, b: Vec2, mut visit: impl FnMut(usize) -> bool) -> (bool, u64) {
         if self.big.iter().any(|&i| visit(i as usize)) {
-            return true;
+            return (true, 1);
         }
-        let Some((a, b)) = self.clip(a, b) else { return false };
+        let Some((a, b)) = self.clip(a, b) else { return (false, 1) };
         // Amanatides–Woo traversal of the cells the segment crosses.
         let (mut x, mut y) = self.coords(a);
         let (x_end, y_end) = self.coords(b);
@@ -147,14 +156,18 @@ impl DiscGrid {
         let step_x: i64 = if d.x > 0.0 { 1 } else { -1 };
         let step_y: i64 = if d.y > 0.0 { 1 } else { -1 };
         let next_boundary = |i: i64, step: i64, o: Real| self.cell * (i + (step > 0) as i64) as Real + o;
-        let mut t_max_x = if d.x != 0.0 { (next_boundary(x, step_x, self.origin.x) - a.x) / d.x } else { Real::INFINITY };
-        let mut t_max_y = if d.y != 0.0 { (next_boundary(y, step_y, self.origin.y) - a.y) / d.y } else { Real::INFINITY };
+        let mut t_max_x =
+            if d.x != 0.0 { (next_boundary(x, step_x, self.origin.x) - a.x) / d.x } else { Real::INFINITY };
+        let mut t_max_y =
+            if d.y != 0.0 { (next_boundary(y, step_y, self.origin.y) - a.y) / d.y } else { Real::INFINITY };
         let t_dx = if d.x != 0.0 { self.cell / d.x.abs() } else { Real::INFINITY };
         let t_dy = if d.y != 0.0 { self.cell / d.y.abs() } else { Real::INFINITY };
         let budget = (x_end - x).abs() + (y_end - y).abs() + 2;
+        let mut walked = 0;
         for _ in 0..=budget {
+            walked += 1;
             if self.cell_items(x, y).iter().any(|&i| visit(i as usize)) {
-                return true;
+                return (true, walked);
             }
             if (x, y) == (x_end, y_end) {
                 break;
@@ -167,6 +180,6 @@ impl DiscGrid {
                 y += step_y;
             }
         }
-        false
+        (false, walked)
     }
 }

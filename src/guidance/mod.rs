@@ -15,12 +15,17 @@
 //! the frame whose X axis points at the carrot. The rule this gives: where the path is locally
 //! straight past an obstacle, the carrot lies on the side of the obstacle's centre that the
 //! path passes, so eq. (9) turns the robot round the obstacle on the path's side. The safety
-//! filter and the certificate are unchanged.
+//! filter and the certificate are unchanged. One more rule (`turn_behind`): a carrot behind the
+//! robot is moved out along its ray to the fuzzy L set's centre, so that a robot starting with
+//! its back to the path turns round as it would for a distant target, instead of looping at
+//! the carrot's short range (measured: the sparse median path 3.7 % → 1.9 % over the
+//! reactive one).
 //!
 //! # Planning and replanning
 //! Once per map, [`TangentGraph`] plans the exact shortest path of the robot's centre outside
 //! every convergence circle grown by `margin` (clearance ≥ δ + margin), or proves there is
-//! none: the run then ends at once as `unreachable`. An endpoint inside a grown disc shrinks
+//! none: the run then ends at once as `unreachable`. A plan does at most `budget` work (disc
+//! pairs examined plus grid cells walked); past it, it is undecided and the run goes on without guidance. An endpoint inside a grown disc shrinks
 //! that disc to pass just inside it, never below contact. The guide replans from the robot
 //! when it strays more than `replan_distance` from the path or makes no progress along it for
 //! `replan_after` seconds, at most `max_replans` times; the path that cannot be replanned is
@@ -32,13 +37,14 @@ mod tangent_graph;
 
 pub use disc_grid::Disc;
 pub use path::Polyline;
-pub use tangent_graph::{Piece, PlannedPath, TangentGraph, distance_to_segment};
+pub use tangent_graph::{DEFAULT_BUDGET, NoPlan, Piece, PlannedPath, TangentGraph, distance_to_segment};
 
 use crate::config::Config;
 use crate::controller::ObstacleSet;
-use crate::math::{ParamError, Real, Vec2, check_non_negative, check_positive, check_range};
+use crate::math::{ParamError, Pose, Real, Vec2, check_non_negative, check_positive, check_range, wrap_angle};
 use crate::scenario::Map;
 use serde::{Deserialize, Serialize};
+use std::f64::consts::FRAC_PI_2;
 use std::time::{Duration, Instant};
 
 /// Whether a global path guides the controller.
@@ -81,6 +87,14 @@ pub struct GuidanceParams {
     pub replan_after: Real,
     /// Most replans in one episode.
     pub max_replans: u32,
+    /// A carrot behind the robot (bearing beyond ±90°) is moved out along its ray to the
+    /// centre of the fuzzy L distance set, so that the attraction turns round towards it as it
+    /// does for a distant target instead of looping at the carrot's short range.
+    pub turn_behind: bool,
+    /// Most work one plan does: disc pairs examined (a ring costs one per disc of the map) plus
+    /// grid cells walked by segment tests. Past it the plan is undecided and the run goes on
+    /// reactive.
+    pub budget: u64,
 }
 
 impl Default for GuidanceParams {
@@ -93,6 +107,8 @@ impl Default for GuidanceParams {
             replan_distance: 0.05,
             replan_after: 5.0,
             max_replans: 20,
+            turn_behind: true,
+            budget: DEFAULT_BUDGET,
         }
     }
 }
@@ -104,7 +120,11 @@ impl GuidanceParams {
         check_range("guidance.look_ahead", self.look_ahead, self.min_look_ahead, 1e6)?;
         check_non_negative("guidance.margin", self.margin)?;
         check_positive("guidance.replan_distance", self.replan_distance)?;
-        check_positive("guidance.replan_after", self.replan_after)
+        check_positive("guidance.replan_after", self.replan_after)?;
+        if self.budget == 0 {
+            return Err(ParamError::NotPositive { field: "guidance.budget", value: 0.0 });
+        }
+        Ok(())
     }
 }
 
@@ -115,6 +135,8 @@ const PROGRESS: Real = 0.005;
 #[derive(Debug, Clone)]
 pub struct Guide {
     params: GuidanceParams,
+    /// Where a carrot behind the robot is put: the fuzzy L set's centre \[m\].
+    turn_reach: Real,
     /// The contact radii (Rr + Ro) a disc may shrink to.
     contact: Vec<Real>,
     graph: TangentGraph,
@@ -128,14 +150,11 @@ pub struct Guide {
     planning: Duration,
 }
 
-/// The target cannot be reached by the robot's disc with clearance δ.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Unreachable;
-
 impl Guide {
     /// Plans `map` from its start to its target among `obstacles` (whose convergence radii it
-    /// grows by `margin`).
-    pub fn new(map: &Map, obstacles: &ObstacleSet, config: &Config) -> Result<Self, (Unreachable, Duration)> {
+    /// grows by `margin`); the error says whether no path exists or the budget ran out, and
+    /// how long it took.
+    pub fn new(map: &Map, obstacles: &ObstacleSet, config: &Config) -> Result<Self, (NoPlan, Duration)> {
         let started = Instant::now();
         let params = config.guidance.clone();
         let rr = config.robot.body_radius;
@@ -150,12 +169,14 @@ impl Guide {
         let start = map.start.position();
         let discs = fitted(&discs, &contact, target).unwrap_or(discs);
         let graph = TangentGraph::new(discs.clone());
-        let Some(plan) = plan_from(&graph, &contact, start, target) else {
-            return Err((Unreachable, started.elapsed()));
+        let plan = match plan_from(&graph, &contact, start, target, params.budget) {
+            Ok(plan) => plan,
+            Err(why) => return Err((why, started.elapsed())),
         };
         let line = Polyline::new(&plan, start);
         Ok(Self {
             params,
+            turn_reach: config.fuzzy.distance_centres[3],
             contact,
             graph,
             target,
@@ -189,9 +210,23 @@ impl Guide {
         self.line.length() - self.along
     }
 
-    /// The carrot for a robot at `position`, `dt` after the last call: advances the
-    /// projection, replans when due. Allocates only when it replans.
-    pub fn aim(&mut self, position: Vec2, dt: Real) -> Vec2 {
+    /// The carrot for a robot at `pose`, `dt` after the last call: advances the projection,
+    /// replans when due. Allocates only when it replans.
+    pub fn aim(&mut self, pose: Pose, dt: Real) -> Vec2 {
+        let position = pose.position();
+        let carrot = self.carrot_for(position, dt);
+        // A carrot behind the robot moves out along its ray to the L set's centre.
+        let to = carrot - position;
+        let bearing = wrap_angle(to.y.atan2(to.x) - pose.heading);
+        if self.params.turn_behind && bearing.abs() > FRAC_PI_2 && to.norm() < self.turn_reach {
+            position + to.normalize() * self.turn_reach
+        } else {
+            carrot
+        }
+    }
+
+    /// The carrot on the path: advances the projection, replans when due.
+    fn carrot_for(&mut self, position: Vec2, dt: Real) -> Vec2 {
         let window = self.along + 2.0 * self.params.min_look_ahead + self.params.replan_distance;
         let (along, off) = self.line.project(position, self.along, window);
         self.along = along;
@@ -230,7 +265,7 @@ impl Guide {
         let started = Instant::now();
         self.replans += 1;
         self.stalled_for = 0.0;
-        if let Some(plan) = plan_from(&self.graph, &self.contact, position, self.target) {
+        if let Ok(plan) = plan_from(&self.graph, &self.contact, position, self.target, self.params.budget) {
             self.line = Polyline::new(&plan, position);
             self.plan = plan;
             self.along = 0.0;
@@ -241,18 +276,18 @@ impl Guide {
 }
 
 /// The shortest path of `map` under `config` (the one guidance follows first) and its
-/// polyline, or [`Unreachable`].
-pub fn shortest_path(map: &Map, config: &Config) -> Result<(PlannedPath, Polyline), Unreachable> {
+/// polyline, or why there is none.
+pub fn shortest_path(map: &Map, config: &Config) -> Result<(PlannedPath, Polyline), NoPlan> {
     let guide = Guide::new(map, &ObstacleSet::for_map(map, config), config).map_err(|(u, _)| u)?;
     Ok((guide.plan, guide.line))
 }
 
 /// The shortest path from `from` to `to` on `graph`, with the discs that hold `from` first
 /// shrunk to let it out (a replan from a robot inside a convergence circle).
-fn plan_from(graph: &TangentGraph, contact: &[Real], from: Vec2, to: Vec2) -> Option<PlannedPath> {
+fn plan_from(graph: &TangentGraph, contact: &[Real], from: Vec2, to: Vec2, budget: u64) -> Result<PlannedPath, NoPlan> {
     match fitted(graph.discs(), contact, from) {
-        Some(discs) => TangentGraph::new(discs).plan(from, to),
-        None => graph.plan(from, to),
+        Some(discs) => TangentGraph::new(discs).plan_within(from, to, budget),
+        None => graph.plan_within(from, to, budget),
     }
 }
 

@@ -18,8 +18,8 @@
 
 use super::disc_grid::{Disc, DiscGrid};
 use crate::math::{Real, Vec2};
-use std::cmp::Ordering;
 use rustc_hash::FxHashMap;
+use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::f64::consts::TAU;
 
@@ -149,20 +149,46 @@ impl TangentGraph {
 
     /// Whether the segment `a`–`b` stays outside every disc (touching allowed), ignoring `skip`.
     pub fn segment_free(&self, a: Vec2, b: Vec2, skip: [u32; 2]) -> bool {
-        !self.grid.any_near_segment(a, b, |k| {
-            let d = self.discs[k];
-            !skip.contains(&(k as u32)) && !self.inside[k] && distance_to_segment(d.centre, a, b) < d.radius - EPS
-        })
+        self.segment_free_counted(a, b, skip).0
     }
 
-    /// The shortest path from `start` to `goal` outside the discs, or `None` when there is none
-    /// (or an endpoint lies inside a disc).
-    pub fn plan(&self, start: Vec2, goal: Vec2) -> Option<PlannedPath> {
-        if !self.point_free(start, [NO_DISC; 2]) || !self.point_free(goal, [NO_DISC; 2]) {
-            return None;
-        }
-        Search::new(self, start, goal).run()
+    /// [`TangentGraph::segment_free`] and the grid cells it walked.
+    fn segment_free_counted(&self, a: Vec2, b: Vec2, skip: [u32; 2]) -> (bool, u64) {
+        let (hit, walked) = self.grid.any_near_segment(a, b, |k| {
+            let d = self.discs[k];
+            !skip.contains(&(k as u32)) && !self.inside[k] && distance_to_segment(d.centre, a, b) < d.radius - EPS
+        });
+        (!hit, walked)
     }
+
+    /// The shortest path from `start` to `goal` outside the discs, doing at most `budget` work
+    /// (disc pairs examined — a ring costs one per disc of the map — plus grid cells walked).
+    pub fn plan_within(&self, start: Vec2, goal: Vec2, budget: u64) -> Result<PlannedPath, NoPlan> {
+        if !self.point_free(start, [NO_DISC; 2]) || !self.point_free(goal, [NO_DISC; 2]) {
+            return Err(NoPlan::Unreachable);
+        }
+        let mut search = Search::new(self, start, goal);
+        search.budget = budget;
+        search.run()
+    }
+
+    /// [`TangentGraph::plan_within`] with the default budget; `None` when no path was found.
+    pub fn plan(&self, start: Vec2, goal: Vec2) -> Option<PlannedPath> {
+        self.plan_within(start, goal, DEFAULT_BUDGET).ok()
+    }
+}
+
+/// Work one plan may do by default, in disc pairs examined plus grid cells walked by segment
+/// tests: about 2 s on this machine. A BARN world takes ~10⁴, 3 000 dense obstacles 7·10⁶.
+pub const DEFAULT_BUDGET: u64 = 50_000_000;
+
+/// Why a plan has no path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NoPlan {
+    /// The search ran out of graph: no path exists (or an endpoint lies inside a disc).
+    Unreachable,
+    /// The search ran out of its budget first: undecided.
+    Budget,
 }
 
 /// The distance from `p` to the segment `a`–`b`.
@@ -185,7 +211,7 @@ fn bitangent(a: Disc, b: Disc, kind: u8) -> Option<(Vec2, Vec2)> {
     if cos.abs() >= 1.0 {
         return None;
     }
-    let sin = (1.0 - cos * cos).sqrt() * if kind % 2 == 0 { 1.0 } else { -1.0 };
+    let sin = (1.0 - cos * cos).sqrt() * if kind.is_multiple_of(2) { 1.0 } else { -1.0 };
     let u = (b.centre - a.centre) / d;
     let n = u * cos + Vec2::new(-u.y, u.x) * sin;
     Some((a.centre + n * a.radius, b.centre + n * (s2 * b.radius)))
@@ -230,6 +256,8 @@ struct Search<'a> {
     parent: Vec<(u32, i8)>,
     closed: Vec<bool>,
     open: BinaryHeap<Open>,
+    /// Work left: disc pairs examined plus grid cells walked.
+    budget: u64,
 }
 
 impl<'a> Search<'a> {
@@ -246,6 +274,7 @@ impl<'a> Search<'a> {
             parent: vec![(START, 0), (START, 0)],
             closed: vec![false, false],
             open: BinaryHeap::new(),
+            budget: DEFAULT_BUDGET,
         }
     }
 
@@ -273,7 +302,7 @@ impl<'a> Search<'a> {
         }
     }
 
-    fn run(mut self) -> Option<PlannedPath> {
+    fn run(mut self) -> Result<PlannedPath, NoPlan> {
         self.open.push(Open((self.start - self.goal).norm(), START));
         while let Some(Open(_, v)) = self.open.pop() {
             if self.closed[v as usize] {
@@ -281,17 +310,34 @@ impl<'a> Search<'a> {
             }
             self.closed[v as usize] = true;
             match v {
-                GOAL => return Some(self.path()),
+                GOAL => return Ok(self.path()),
                 START => self.expand_start(),
                 _ => self.expand_node(v),
             }
+            if self.budget == 0 {
+                return Err(NoPlan::Budget);
+            }
         }
-        None
+        Err(NoPlan::Unreachable)
+    }
+
+    /// [`TangentGraph::segment_free`], charged by the cells it walked.
+    fn free(&mut self, a: Vec2, b: Vec2, skip: [u32; 2]) -> bool {
+        let (free, walked) = self.graph.segment_free_counted(a, b, skip);
+        self.charge(walked);
+        free
+    }
+
+    /// Charges `pairs` to the budget; false once it is spent.
+    fn charge(&mut self, pairs: u64) -> bool {
+        self.budget = self.budget.saturating_sub(pairs);
+        self.budget > 0
     }
 
     fn expand_start(&mut self) {
         let g = self.graph;
-        if g.segment_free(self.start, self.goal, [NO_DISC; 2]) {
+        self.charge(g.discs.len() as u64);
+        if self.free(self.start, self.goal, [NO_DISC; 2]) {
             self.relax(START, GOAL, (self.goal - self.start).norm(), 0);
         }
         for i in 0..g.discs.len() as u32 {
@@ -306,13 +352,13 @@ impl<'a> Search<'a> {
 
     /// The tangent point from `p` on disc `i`, when the point is on the free boundary and the
     /// segment to it is free.
-    fn endpoint_tangent(&self, p: Vec2, i: u32, side: u8) -> Option<Vec2> {
+    fn endpoint_tangent(&mut self, p: Vec2, i: u32, side: u8) -> Option<Vec2> {
         let g = self.graph;
         if g.inside[i as usize] {
             return None;
         }
         let t = point_tangent(p, g.discs[i as usize], side)?;
-        (g.point_free(t, [i, NO_DISC]) && g.segment_free(p, t, [i, NO_DISC])).then_some(t)
+        (g.point_free(t, [i, NO_DISC]) && self.free(p, t, [i, NO_DISC])).then_some(t)
     }
 
     fn expand_node(&mut self, v: u32) {
@@ -353,6 +399,9 @@ impl<'a> Search<'a> {
     /// Every valid tangent point on disc `i`, sorted by angle, and which arcs between
     /// neighbours are free of other discs.
     fn build_ring(&mut self, i: u32) -> Ring {
+        if !self.charge(self.graph.discs.len() as u64) {
+            return Ring::default();
+        }
         let g = self.graph;
         let me = g.discs[i as usize];
         // The discs overlapping this one's boundary: the only ones a point on it can be inside.
@@ -382,7 +431,7 @@ impl<'a> Search<'a> {
             for kind in 0..4u8 {
                 let Some((p_lo, p_hi)) = bitangent(g.discs[lo as usize], g.discs[hi as usize], kind) else { continue };
                 let (mine, theirs) = if i == lo { (p_lo, p_hi) } else { (p_hi, p_lo) };
-                if !on_free_boundary(mine, j) || !g.point_free(theirs, [lo, hi]) || !g.segment_free(p_lo, p_hi, [lo, hi]) {
+                if !on_free_boundary(mine, j) || !g.point_free(theirs, [lo, hi]) || !self.free(p_lo, p_hi, [lo, hi]) {
                     continue;
                 }
                 let (key_lo, key_hi) = ((lo, hi, kind * 2), (lo, hi, kind * 2 + 1));
@@ -451,4 +500,3 @@ fn ccw_sweep(a: Real, b: Real) -> Real {
     let s = (b - a).rem_euclid(TAU);
     if s >= TAU { 0.0 } else { s }
 }
-

@@ -79,9 +79,7 @@ pub fn plot_run(
         }
         if let Some(points) = planned {
             let style = RGBColor(20, 150, 60).stroke_width(1);
-            chart
-                .draw_series(DashedLineSeries::new(points.iter().map(|p| (p.x, p.y)), 4, 3, style))
-                .map_err(err)?;
+            chart.draw_series(DashedLineSeries::new(points.iter().map(|p| (p.x, p.y)), 4, 3, style)).map_err(err)?;
         }
         let mut segment: Vec<(Real, Real)> = Vec::new();
         let mut mode = records.first().map(|r| r.control.mode);

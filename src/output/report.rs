@@ -8,7 +8,7 @@ use serde::Serialize;
 pub struct RunReport<'a> {
     /// Map name.
     pub map: &'a str,
-    /// `reached|collision|timeout|stuck`.
+    /// `reached|collision|timeout|stuck|unreachable`.
     pub outcome: &'static str,
     /// `clear|margin|collision`.
     pub verdict: &'static str,
@@ -45,6 +45,20 @@ pub struct RunReport<'a> {
     pub controller_step_ns: f64,
     /// First contact, if any.
     pub contact: Option<crate::sim::certificate::Contact>,
+    /// Under guidance: the first planned path's length \[m\], the planning time \[ms\] (wall
+    /// clock) and the replans (`null` without guidance).
+    pub guidance: Option<GuidanceReport>,
+}
+
+/// What guidance planned in one run.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct GuidanceReport {
+    /// Length of the first plan \[m\] (0 when unreachable).
+    pub planned_length_m: f64,
+    /// Planning time, replans included \[ms\].
+    pub planning_ms: f64,
+    /// Replans.
+    pub replans: u32,
 }
 
 impl<'a> RunReport<'a> {
@@ -77,6 +91,11 @@ impl<'a> RunReport<'a> {
             max_tracking_error_m: result.max_tracking_error_m,
             controller_step_ns: result.controller_step_ns,
             contact: c.contact,
+            guidance: (result.planning_ms > 0.0).then_some(GuidanceReport {
+                planned_length_m: result.planned_length_m,
+                planning_ms: result.planning_ms,
+                replans: result.replans,
+            }),
         }
     }
 
@@ -91,7 +110,11 @@ impl<'a> RunReport<'a> {
             "{}: {} ({}), verdict {}\n  {} / {} / {}: {:.2} s, {} steps, path {:.4} m, final distance {:.4} m\n  min clearance {:.4} m at {:.2} s, {} margin steps, {} avoidance activations, {} mode switches\n  controller step {:.0} ns",
             self.map,
             self.outcome,
-            if self.outcome == "reached" { "target reached" } else { "target not reached" },
+            match self.outcome {
+                "reached" => "target reached",
+                "unreachable" => "no path for the robot's disc",
+                _ => "target not reached",
+            },
             self.verdict,
             self.preset,
             self.controller,
@@ -107,6 +130,12 @@ impl<'a> RunReport<'a> {
             self.mode_switches,
             self.controller_step_ns,
         );
+        if let Some(g) = self.guidance {
+            text.push_str(&format!(
+                "\n  guidance: planned path {:.4} m, planning {:.3} ms, {} replans",
+                g.planned_length_m, g.planning_ms, g.replans
+            ));
+        }
         if let Some(c) = self.contact {
             text.push_str(&format!(
                 "\n  contact with obstacle {} at {:.3} s, robot at ({:.4}, {:.4})",

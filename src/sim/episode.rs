@@ -3,7 +3,7 @@
 use crate::config::Config;
 use crate::controller::ObstacleSet;
 use crate::controller::{ControlOutput, Controller, ControllerKind, Mode};
-use crate::guidance::{Guide, GuidanceMode};
+use crate::guidance::{GuidanceMode, Guide, NoPlan};
 use crate::math::{ParamError, check_finite, check_positive, check_range};
 use crate::math::{Pose, Real};
 use crate::paper::action_selection::SelectionRule;
@@ -238,11 +238,17 @@ fn drive<P: Plant>(
     let target = map.target.to_vec();
     let obstacles = ObstacleSet::for_map(map, c);
     let mut certificate = Certificate::new(&map.obstacles, rr, c.selection.safety_margin, map.start.position());
+    // An undecided plan (budget spent) leaves the run reactive; its time still counts.
+    let mut undecided_ms = 0.0;
     let mut guide = match c.guidance.mode {
         GuidanceMode::None => None,
         GuidanceMode::Roadmap => match Guide::new(map, &obstacles, c) {
             Ok(guide) => Some(guide),
-            Err((_, spent)) => return unreachable(plant.pose(), target, spent, &certificate),
+            Err((NoPlan::Unreachable, spent)) => return unreachable(plant.pose(), target, spent, &certificate),
+            Err((NoPlan::Budget, spent)) => {
+                undecided_ms = spent.as_secs_f64() * 1e3;
+                None
+            }
         },
     };
     let planned_length = guide.as_ref().map_or(0.0, |g| g.plan().length);
@@ -291,12 +297,14 @@ fn drive<P: Plant>(
                 let aim = match guide.as_mut() {
                     None => target,
                     Some(g) => {
-                        let replans = g.replans();
-                        let aim = g.aim(seen.position(), dt * period as Real);
+                        let (replans, before) = (g.replans(), g.remaining());
+                        let aim = g.aim(seen, dt * period as Real);
                         if g.replans() != replans {
-                            // A new path restarts the progress count.
-                            best = g.remaining();
-                            best_at_checkpoint = best;
+                            // A new path measures what is left afresh: shift the progress
+                            // count by the jump, keeping the progress made in this window.
+                            let shift = g.remaining() - before;
+                            best += shift;
+                            best_at_checkpoint += shift;
                         }
                         aim
                     }
@@ -351,7 +359,7 @@ fn drive<P: Plant>(
         max_tracking_error_m: max_tracking,
         mean_tracking_error_m: if tracking_steps > 0 { tracking_sum / tracking_steps as Real } else { 0.0 },
         controller_step_ns: if steps > 0 { controller_ns as Real * period as Real / steps as Real } else { 0.0 },
-        planning_ms: guide.as_ref().map_or(0.0, |g| g.planning_time().as_secs_f64() * 1e3),
+        planning_ms: guide.as_ref().map_or(undecided_ms, |g| g.planning_time().as_secs_f64() * 1e3),
         planned_length_m: planned_length,
         replans: guide.as_ref().map_or(0, Guide::replans),
         wall_ms: began.elapsed().as_secs_f64() * 1e3,
@@ -360,7 +368,12 @@ fn drive<P: Plant>(
 }
 
 /// The result of a run whose target no path reaches: no step taken.
-fn unreachable(pose: Pose, target: crate::math::Vec2, spent: std::time::Duration, certificate: &Certificate) -> EpisodeResult {
+fn unreachable(
+    pose: Pose,
+    target: crate::math::Vec2,
+    spent: std::time::Duration,
+    certificate: &Certificate,
+) -> EpisodeResult {
     EpisodeResult {
         outcome: Outcome::Unreachable,
         sim_time_s: 0.0,
