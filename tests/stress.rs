@@ -50,6 +50,16 @@ fn summary_is_identical_for_one_and_two_jobs() {
     assert_eq!(two.deterministic_view(), again.deterministic_view());
 }
 
+/// Guided batches too: identical for one and two jobs, every episode planned.
+#[test]
+fn guided_summary_is_identical_for_one_and_two_jobs() {
+    let one = report(&hybridnav(&[BATCH, &["--jobs", "1", "--guidance", "roadmap"]].concat(), &[]));
+    let two = report(&hybridnav(&[BATCH, &["--jobs", "2", "--guidance", "roadmap"]].concat(), &[]));
+    assert_eq!(one.deterministic_view(), two.deterministic_view());
+    assert!(one.episodes.iter().all(|e| e.planned_length_m > 0.0));
+    assert!(one.summary.planning.is_some());
+}
+
 /// `merge` of three shards (one from `--shard`, one from Slurm's variables, one from a
 /// Kubernetes index) is the unsharded summary.
 #[test]
