@@ -6,6 +6,8 @@ mod common;
 mod allocation;
 /// BARN import and scoring; batches over map sets.
 mod barn;
+/// The HTML replay and report pages in headless Chromium; the GIF.
+mod browser;
 /// The certificate against a dense brute-force check.
 mod certificate;
 /// The CLI contract: exit codes, JSON, messages naming the place, nothing written.

@@ -200,6 +200,10 @@ pub(crate) struct StressArgs {
     /// Write every failing map, and a shrunk copy, into this directory.
     #[arg(long, value_name = "DIR")]
     failures: Option<PathBuf>,
+    /// Write a self-contained HTML report page: the summary, a sortable table of episodes,
+    /// histograms, and a replay of each failure (the first 100).
+    #[arg(long, value_name = "FILE.html")]
+    html: Option<PathBuf>,
     /// Run both selection rules on the same maps and compare path lengths.
     #[arg(long)]
     compare: bool,
@@ -398,12 +402,53 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         }
     }
 
+    if let Some(path) = &args.html {
+        let failing: Vec<_> = maps.iter().zip(&report.episodes).filter(|(_, e)| e.failed()).take(MAX_REPLAYS).collect();
+        let replays: std::collections::BTreeMap<usize, hybridnav::output::html::ReplayData> = pool.install(|| {
+            use rayon::prelude::*;
+            failing
+                .par_iter()
+                .map(|((_, map), record)| (record.index, failure_replay(map, record, &spec.settings)))
+                .collect()
+        });
+        let page = hybridnav::output::html::report_page(&report, &report.to_text(), &replays);
+        write_file(path, page.as_bytes())?;
+    }
     if args.json {
         emit(&format!("{}\n", serde_json::to_string(&report)?))?;
     } else {
         emit(&format!("{}\n", report.to_text()))?;
     }
     Ok(batch_maps.status(if report.summary.collisions > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS }))
+}
+
+/// Failures a report page carries a replay of.
+const MAX_REPLAYS: usize = 100;
+
+/// A failing episode run again (the same map, settings and noise seed: the same run) with its
+/// steps kept, as a replay.
+fn failure_replay(
+    map: &hybridnav::Map,
+    record: &hybridnav::experiments::stress::EpisodeRecord,
+    batch: &RunSettings,
+) -> hybridnav::output::html::ReplayData {
+    let settings = hybridnav::experiments::stress::shrink::settings_of(record, batch);
+    let mut steps = Vec::new();
+    let result = hybridnav::sim::episode::run_map(map, &settings, |r| steps.push(*r));
+    let name = record.map.clone().unwrap_or_else(|| format!("map {} (seed {})", record.index, record.seed));
+    let title = format!("{name}: {}, {}", result.outcome.label(), result.certificate.verdict.label());
+    let planned = (settings.config.guidance.mode == hybridnav::guidance::GuidanceMode::Roadmap)
+        .then(|| hybridnav::guidance::shortest_path(map, &settings.config).ok())
+        .flatten()
+        .map(|(_, line)| line);
+    hybridnav::output::html::ReplayData::new(
+        &title,
+        map,
+        &settings.config,
+        &result,
+        &steps,
+        planned.as_ref().map(|l| l.points()),
+    )
 }
 
 pub(crate) fn merge_command(args: MergeArgs) -> Result<ExitCode> {

@@ -5,6 +5,9 @@ use anyhow::{Context, Result};
 
 /// The most steps a plot draws (the run's steps evenly thinned to this).
 const PLOT_STEPS: usize = 100_000;
+/// Frames of a `--gif`, and the time between them.
+const GIF_FRAMES: usize = 80;
+const GIF_DELAY_MS: u32 = 100;
 use clap::Args;
 use hybridnav::Map;
 use hybridnav::output::report::RunReport;
@@ -30,6 +33,12 @@ pub(crate) struct RunArgs {
     /// Draw the map and the path to this SVG file.
     #[arg(long, value_name = "FILE.svg")]
     plot: Option<PathBuf>,
+    /// Write a self-contained HTML replay of the run to this file (scene, controls, plots).
+    #[arg(long, value_name = "FILE.html")]
+    html: Option<PathBuf>,
+    /// Write an animated GIF of the run to this file.
+    #[arg(long, value_name = "FILE.gif")]
+    gif: Option<PathBuf>,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     json: bool,
@@ -80,12 +89,13 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
     let max_steps = (c.episode.time_limit / c.plant.time_step).ceil();
     let stride = ((max_steps / PLOT_STEPS as f64).ceil() as usize).max(1);
     let mut records: Vec<StepRecord> = Vec::new();
+    let keep_records = args.plot.is_some() || args.html.is_some() || args.gif.is_some();
     let mut step = 0usize;
     let result = run_map(&map, &settings, |r| {
         if let Some(t) = trace.as_mut() {
             t.write(r);
         }
-        if args.plot.is_some() && step.is_multiple_of(stride) {
+        if keep_records && step.is_multiple_of(stride) {
             records.push(*r);
         }
         step += 1;
@@ -101,22 +111,26 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
         settings.controller.label(),
         &result,
     );
+    let planned = (keep_records && c.guidance.mode == hybridnav::guidance::GuidanceMode::Roadmap)
+        .then(|| hybridnav::guidance::shortest_path(&map, c).ok())
+        .flatten()
+        .map(|(_, line)| line);
+    let planned = planned.as_ref().map(|l| l.points());
+    let title =
+        format!("{label}: {} / {} — {}, {}", report.controller, report.selection, report.outcome, report.verdict);
+    let (rr, delta) = (c.robot.body_radius, c.selection.safety_margin);
     if let Some(path) = &args.plot {
-        let title =
-            format!("{label}: {} / {} — {}, {}", report.controller, report.selection, report.outcome, report.verdict);
-        let planned = (c.guidance.mode == hybridnav::guidance::GuidanceMode::Roadmap)
-            .then(|| hybridnav::guidance::shortest_path(&map, c).ok())
-            .flatten()
-            .map(|(_, line)| line);
-        let svg = hybridnav::output::plot::plot_run(
-            &map,
-            &records,
-            planned.as_ref().map(|l| l.points()),
-            c.robot.body_radius,
-            c.selection.safety_margin,
-            &title,
-        )?;
+        let svg = hybridnav::output::plot::plot_run(&map, &records, planned, rr, delta, &title)?;
         write_file(path, svg.as_bytes())?;
+    }
+    if let Some(path) = &args.html {
+        let data = hybridnav::output::html::ReplayData::new(&title, &map, c, &result, &records, planned);
+        write_file(path, hybridnav::output::html::replay_page(&data).as_bytes())?;
+    }
+    if let Some(path) = &args.gif {
+        let animation = hybridnav::output::gif::Animation { frames: GIF_FRAMES, delay_ms: GIF_DELAY_MS };
+        hybridnav::output::gif::animate_run(&map, &records, planned, (rr, delta), path, animation)
+            .with_context(|| format!("{}: cannot write the GIF", path.display()))?;
     }
     if args.json {
         emit(&format!("{}\n", report.to_json()))?;

@@ -10,7 +10,7 @@ use plotters::prelude::*;
 /// A plotting failure (the message of plotters' backend error).
 #[derive(Debug, thiserror::Error)]
 #[error("cannot draw the plot: {0}")]
-pub struct PlotError(String);
+pub struct PlotError(pub(crate) String);
 
 fn err(e: impl std::fmt::Display) -> PlotError {
     PlotError(e.to_string())
