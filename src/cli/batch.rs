@@ -569,6 +569,7 @@ struct AblationOutput<'a> {
     obstacles: usize,
     density: &'static str,
     selection: &'static str,
+    guidance: &'static str,
     rows: &'a [hybridnav::experiments::ablation::AblationRow],
 }
 
@@ -603,6 +604,7 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
             obstacles: args.set.obstacles,
             density: spec.clutter.density.label(),
             selection: config.selection.rule.label(),
+            guidance: config.guidance.mode.label(),
             rows: &rows,
         };
         emit(&format!("{}\n", serde_json::to_string(&output)?))?;
@@ -610,12 +612,13 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
         emit(&to_markdown(&rows))?;
     } else {
         let mut text = format!(
-            "ablation: {} {} maps, {} obstacles, seed {}, {}\n",
+            "ablation: {} {} maps, {} obstacles, seed {}, {}, guidance {}\n",
             count,
             spec.clutter.density.label(),
             args.set.obstacles,
             args.set.seed,
-            config.selection.rule.label()
+            config.selection.rule.label(),
+            config.guidance.mode.label()
         );
         text.push_str(&hybridnav::experiments::ablation::to_text(&rows));
         emit(&text)?;
