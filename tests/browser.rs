@@ -204,6 +204,11 @@ fn report_page_sorts_and_replays_a_failure() {
     assert_eq!(attribute(&dom, "first-row"), Some(shortest.to_string().as_str()));
     assert_eq!(attribute(&dom, "replaying"), Some(failing[0].to_string().as_str()));
     assert_eq!(attribute(&dom, "time"), Some("10.0000"), "the failure's replay scrubbed to 10 s");
+
+    // A replay opened a second time in the page still passes the controls' self-check.
+    let dom = dump_dom(&browser, &dir, &format!("{}#replay={}&selftest", file_url(&html), failing[0]));
+    assert_eq!(attribute(&dom, "error"), None, "a script error: {:?}", attribute(&dom, "error"));
+    assert_eq!(attribute(&dom, "selftest"), Some("pass"));
 }
 
 /// A 120 s episode's replay stays under 2 MB.

@@ -129,7 +129,9 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
     }
     if let Some(path) = &args.gif {
         let animation = hybridnav::output::gif::Animation { frames: GIF_FRAMES, delay_ms: GIF_DELAY_MS };
-        hybridnav::output::gif::animate_run(&map, &records, planned, (rr, delta), path, animation)
+        let set = hybridnav::controller::ObstacleSet::for_map(&map, c);
+        let radii: Vec<f64> = (0..set.len()).map(|i| set.convergence_radius(i)).collect();
+        hybridnav::output::gif::animate_run(&map, &records, planned, (rr, &radii), path, animation)
             .with_context(|| format!("{}: cannot write the GIF", path.display()))?;
     }
     if args.json {

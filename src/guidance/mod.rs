@@ -167,7 +167,14 @@ impl Guide {
         let contact: Vec<Real> = obstacles.obstacles().iter().map(|o| o.radius + rr).collect();
         let target = map.target.to_vec();
         let start = map.start.position();
-        let discs = fitted(&discs, &contact, target).unwrap_or(discs);
+        // The target needs only to be reached within the goal tolerance.
+        let near_goal: Vec<Real> = obstacles
+            .obstacles()
+            .iter()
+            .zip(&contact)
+            .map(|(o, c)| (c - config.episode.goal_tolerance).max(o.radius))
+            .collect();
+        let discs = fitted(&discs, &near_goal, target).unwrap_or(discs);
         let graph = TangentGraph::new(discs.clone());
         let plan = match plan_from(&graph, &contact, start, target, params.budget) {
             Ok(plan) => plan,
@@ -218,7 +225,7 @@ impl Guide {
         // A carrot behind the robot moves out along its ray to the L set's centre.
         let to = carrot - position;
         let bearing = wrap_angle(to.y.atan2(to.x) - pose.heading);
-        if self.params.turn_behind && bearing.abs() > FRAC_PI_2 && to.norm() < self.turn_reach {
+        if self.params.turn_behind && bearing.abs() > FRAC_PI_2 && to.norm() > 0.0 && to.norm() < self.turn_reach {
             position + to.normalize() * self.turn_reach
         } else {
             carrot
@@ -241,19 +248,19 @@ impl Guide {
             self.replan(position);
         }
         // The target itself once the robot sees it (the shortest path from here is then the
-        // straight line); else the farthest of look_ahead, ½, ¼ … of it (down to min_look_ahead) whose carrot the
-        // robot sees past every grown disc: no corner cut where the path turns.
-        if self.graph.segment_free(position, self.target, [u32::MAX; 2]) {
+        // straight line); else the farthest of look_ahead, ½, ¼ … of it, down to
+        // min_look_ahead, that the robot sees past every grown disc not holding it: no corner
+        // of the path cut.
+        if self.graph.segment_free_from(position, self.target) {
             return self.target;
         }
         let mut reach = self.params.look_ahead;
         loop {
             let carrot = self.carrot(self.along + reach);
-            let last = reach * 0.5 < self.params.min_look_ahead;
-            if last || self.graph.segment_free(position, carrot, [u32::MAX; 2]) {
+            if reach <= self.params.min_look_ahead || self.graph.segment_free_from(position, carrot) {
                 return carrot;
             }
-            reach *= 0.5;
+            reach = (reach * 0.5).max(self.params.min_look_ahead);
         }
     }
 

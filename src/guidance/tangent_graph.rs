@@ -152,6 +152,20 @@ impl TangentGraph {
         self.segment_free_counted(a, b, skip).0
     }
 
+    /// Whether the segment from `a` to `b` stays outside every disc that does not hold `a`
+    /// (touching allowed): what a robot inside a disc sees ahead of it.
+    pub fn segment_free_from(&self, a: Vec2, b: Vec2) -> bool {
+        !self
+            .grid
+            .any_near_segment(a, b, |k| {
+                let d = self.discs[k];
+                !self.inside[k]
+                    && (a - d.centre).norm() >= d.radius
+                    && distance_to_segment(d.centre, a, b) < d.radius - EPS
+            })
+            .0
+    }
+
     /// [`TangentGraph::segment_free`] and the grid cells it walked.
     fn segment_free_counted(&self, a: Vec2, b: Vec2, skip: [u32; 2]) -> (bool, u64) {
         let (hit, walked) = self.grid.any_near_segment(a, b, |k| {
@@ -377,6 +391,11 @@ impl<'a> Search<'a> {
         let ring = self.rings[i].as_ref().expect("built above");
         let n = ring.nodes.len();
         let slot = node.slot as usize;
+        // A node its own ring rejected (a rounding difference between the two tests) has no
+        // arcs.
+        if ring.nodes.get(slot) != Some(&v) {
+            return;
+        }
         let radius = self.graph.discs[i].radius;
         let mut arcs = [None; 2];
         if n > 1 {

@@ -22,21 +22,21 @@ pub struct Animation {
     pub delay_ms: u32,
 }
 
-/// Writes the GIF of `records` on `map` to `path`; the convergence circles use `body_radius`
-/// and `safety_margin`.
+/// Writes the GIF of `records` on `map` to `path`: the convergence circles of
+/// `convergence_radii` (the controller's, see [`crate::controller::ObstacleSet`]), the robot of
+/// `body_radius`.
 pub fn animate_run(
     map: &Map,
     records: &[StepRecord],
     planned: Option<&[Vec2]>,
-    (body_radius, safety_margin): (Real, Real),
+    (body_radius, convergence_radii): (Real, &[Real]),
     path: &Path,
     Animation { frames, delay_ms }: Animation,
 ) -> Result<(), PlotError> {
     let err = |e: &dyn std::fmt::Display| PlotError(e.to_string());
     let mut lo = Vec2::new(map.start.x.min(map.target.x), map.start.y.min(map.target.y));
     let mut hi = Vec2::new(map.start.x.max(map.target.x), map.start.y.max(map.target.y));
-    for o in &map.obstacles {
-        let rc = o.convergence_radius(body_radius, safety_margin);
+    for (o, &rc) in map.obstacles.iter().zip(convergence_radii) {
         lo = lo.inf(&Vec2::new(o.x - rc, o.y - rc));
         hi = hi.sup(&Vec2::new(o.x + rc, o.y + rc));
     }
@@ -64,8 +64,7 @@ pub fn animate_run(
             } else {
                 RGBColor(200, 60, 60).stroke_width(1)
             };
-            root.draw(&Circle::new(c, scale(o.convergence_radius(body_radius, safety_margin)), ring))
-                .map_err(|e| err(&e))?;
+            root.draw(&Circle::new(c, scale(convergence_radii[i]), ring)).map_err(|e| err(&e))?;
             root.draw(&Circle::new(c, scale(o.radius), RGBColor(90, 90, 90).filled())).map_err(|e| err(&e))?;
         }
         if let Some(points) = planned {

@@ -53,7 +53,9 @@ pub struct RunReport<'a> {
 /// What guidance planned in one run.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct GuidanceReport {
-    /// Length of the first plan \[m\] (0 when unreachable).
+    /// `planned`, `unreachable` or `undecided` (the budget ran out; the run went on reactive).
+    pub plan: crate::sim::episode::PlanStatus,
+    /// Length of the first plan \[m\] (0 unless planned).
     pub planned_length_m: f64,
     /// Planning time, replans included \[ms\].
     pub planning_ms: f64,
@@ -91,7 +93,8 @@ impl<'a> RunReport<'a> {
             max_tracking_error_m: result.max_tracking_error_m,
             controller_step_ns: result.controller_step_ns,
             contact: c.contact,
-            guidance: (result.planning_ms > 0.0).then_some(GuidanceReport {
+            guidance: (result.plan != crate::sim::episode::PlanStatus::Off).then_some(GuidanceReport {
+                plan: result.plan,
                 planned_length_m: result.planned_length_m,
                 planning_ms: result.planning_ms,
                 replans: result.replans,
@@ -132,8 +135,11 @@ impl<'a> RunReport<'a> {
         );
         if let Some(g) = self.guidance {
             text.push_str(&format!(
-                "\n  guidance: planned path {:.4} m, planning {:.3} ms, {} replans",
-                g.planned_length_m, g.planning_ms, g.replans
+                "\n  guidance: {}, planned path {:.4} m, planning {:.3} ms, {} replans",
+                g.plan.label(),
+                g.planned_length_m,
+                g.planning_ms,
+                g.replans
             ));
         }
         if let Some(c) = self.contact {

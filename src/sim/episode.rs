@@ -84,6 +84,33 @@ impl Outcome {
     }
 }
 
+/// What guidance planned for a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum PlanStatus {
+    /// No guidance.
+    #[default]
+    Off,
+    /// A path was planned and followed.
+    Planned,
+    /// No path exists: the run ended `unreachable`.
+    Unreachable,
+    /// The planning budget ran out: the run went on reactive.
+    Undecided,
+}
+
+impl PlanStatus {
+    /// `"off"`, `"planned"`, `"unreachable"` or `"undecided"`.
+    pub fn label(self) -> &'static str {
+        match self {
+            PlanStatus::Off => "off",
+            PlanStatus::Planned => "planned",
+            PlanStatus::Unreachable => "unreachable",
+            PlanStatus::Undecided => "undecided",
+        }
+    }
+}
+
 /// One step of a run, as handed to an observer (e.g. a trace writer).
 #[derive(Debug, Clone, Copy)]
 pub struct StepRecord {
@@ -131,6 +158,8 @@ pub struct EpisodeResult {
     pub planned_length_m: Real,
     /// Replans during the run.
     pub replans: u32,
+    /// What guidance planned.
+    pub plan: PlanStatus,
     /// Wall-clock time of the whole run, planning included \[ms\] (not deterministic).
     pub wall_ms: Real,
     /// The clearance certificate.
@@ -240,13 +269,18 @@ fn drive<P: Plant>(
     let mut certificate = Certificate::new(&map.obstacles, rr, c.selection.safety_margin, map.start.position());
     // An undecided plan (budget spent) leaves the run reactive; its time still counts.
     let mut undecided_ms = 0.0;
+    let mut plan = PlanStatus::Off;
     let mut guide = match c.guidance.mode {
         GuidanceMode::None => None,
         GuidanceMode::Roadmap => match Guide::new(map, &obstacles, c) {
-            Ok(guide) => Some(guide),
+            Ok(guide) => {
+                plan = PlanStatus::Planned;
+                Some(guide)
+            }
             Err((NoPlan::Unreachable, spent)) => return unreachable(plant.pose(), target, spent, &certificate),
             Err((NoPlan::Budget, spent)) => {
                 undecided_ms = spent.as_secs_f64() * 1e3;
+                plan = PlanStatus::Undecided;
                 None
             }
         },
@@ -362,6 +396,7 @@ fn drive<P: Plant>(
         planning_ms: guide.as_ref().map_or(undecided_ms, |g| g.planning_time().as_secs_f64() * 1e3),
         planned_length_m: planned_length,
         replans: guide.as_ref().map_or(0, Guide::replans),
+        plan,
         wall_ms: began.elapsed().as_secs_f64() * 1e3,
         certificate: *certificate.report(),
     }
@@ -390,6 +425,7 @@ fn unreachable(
         planning_ms: spent.as_secs_f64() * 1e3,
         planned_length_m: 0.0,
         replans: 0,
+        plan: PlanStatus::Unreachable,
         wall_ms: spent.as_secs_f64() * 1e3,
         certificate: *certificate.report(),
     }

@@ -51,6 +51,9 @@ pub struct EpisodeRecord {
     /// Replans under guidance.
     #[serde(default)]
     pub replans: u32,
+    /// What guidance planned (`off` without).
+    #[serde(default)]
+    pub plan: crate::sim::episode::PlanStatus,
     /// Wall-clock time of the whole episode, planning included \[ms\] (not part of
     /// determinism).
     #[serde(default)]
@@ -82,6 +85,7 @@ impl EpisodeRecord {
             planning_ms: r.planning_ms,
             planned_length_m: r.planned_length_m,
             replans: r.replans,
+            plan: r.plan,
             wall_ms: r.wall_ms,
             map: None,
             barn_metric: map

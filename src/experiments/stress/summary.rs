@@ -116,11 +116,15 @@ pub struct PlanningCost {
     pub share_of_wall_time: f64,
     /// Replans over all episodes.
     pub replans: u64,
+    /// Episodes whose plan ran out of its budget (run reactive).
+    #[serde(default)]
+    pub undecided: usize,
 }
 
 impl PlanningCost {
     fn of(episodes: &[EpisodeRecord]) -> Option<Self> {
-        let planned: Vec<&EpisodeRecord> = episodes.iter().filter(|e| e.planning_ms > 0.0).collect();
+        let planned: Vec<&EpisodeRecord> =
+            episodes.iter().filter(|e| e.plan != crate::sim::episode::PlanStatus::Off).collect();
         if planned.is_empty() {
             return None;
         }
@@ -130,6 +134,7 @@ impl PlanningCost {
             per_episode_ms: Distribution::of(planned.iter().map(|e| e.planning_ms).collect()),
             share_of_wall_time: if wall > 0.0 { planning / wall } else { 0.0 },
             replans: planned.iter().map(|e| e.replans as u64).sum(),
+            undecided: planned.iter().filter(|e| e.plan == crate::sim::episode::PlanStatus::Undecided).count(),
         })
     }
 }
@@ -474,10 +479,15 @@ impl StressReport {
         }
         if let Some(p) = &s.planning {
             text.push_str(&format!(
-                "\n  planning: {}, {:.2} % of episode wall time, {} replans",
+                "\n  planning: {}, {:.2} % of episode wall time, {} replans{}",
                 d(&p.per_episode_ms, "ms", 1.0, 3),
                 100.0 * p.share_of_wall_time,
-                p.replans
+                p.replans,
+                if p.undecided > 0 {
+                    format!(", {} undecided (budget spent, run reactive)", p.undecided)
+                } else {
+                    String::new()
+                }
             ));
         }
         if let Some(m) = s.barn_metric_mean {

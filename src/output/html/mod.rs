@@ -143,9 +143,9 @@ impl ReplayData {
     }
 }
 
-/// JSON safe inside a `<script>` element.
+/// JSON safe inside a `<script>` element: no `<` at all (`\u003c` is the same string).
 fn embed<T: Serialize>(value: &T) -> String {
-    serde_json::to_string(value).unwrap_or_else(|_| "null".into()).replace("</", "<\\/")
+    serde_json::to_string(value).unwrap_or_else(|_| "null".into()).replace('<', "\\u003c")
 }
 
 fn escape(text: &str) -> String {

@@ -3,8 +3,13 @@
 "use strict";
 
 function hnReplay(root, data) {
+  // A new replay in the same root retires the old one: its listeners and its animation.
+  if (root.hnRetire) root.hnRetire();
+  const life = new AbortController();
+  const on = { signal: life.signal };
+  root.hnRetire = () => { life.abort(); state.playing = false; state.generation++; };
   const n = data.x.length;
-  const state = { frame: 0, playing: false, speed: 1, zoom: 1, pan: [0, 0], last: null };
+  const state = { frame: 0, playing: false, speed: 1, zoom: 1, pan: [0, 0], last: null, generation: 0 };
   const el = (tag, attrs, parent) => {
     const e = document.createElement(tag);
     Object.entries(attrs || {}).forEach(([k, v]) => (k === "text" ? (e.textContent = v) : e.setAttribute(k, v)));
@@ -166,14 +171,16 @@ function hnReplay(root, data) {
     drawScene();
     plots.forEach(drawPlot);
   }
-  function setPlaying(on) {
-    state.playing = on && n > 1;
+  function setPlaying(playing) {
+    state.playing = playing && n > 1;
     play.textContent = state.playing ? "❚❚" : "▶︎";
     state.last = null;
-    if (state.playing) requestAnimationFrame(tick);
+    state.generation++;
+    const generation = state.generation;
+    if (state.playing) requestAnimationFrame((t) => tick(t, generation));
   }
-  function tick(now) {
-    if (!state.playing) return;
+  function tick(now, generation) {
+    if (!state.playing || generation !== state.generation) return;
     if (state.last !== null) {
       const frames = ((now - state.last) / 1000) * state.speed / data.dt;
       state.carry = (state.carry || 0) + frames;
@@ -183,43 +190,46 @@ function hnReplay(root, data) {
       if (state.frame >= n - 1) return setPlaying(false);
     }
     state.last = now;
-    requestAnimationFrame(tick);
+    requestAnimationFrame((t) => tick(t, generation));
   }
   const setSpeed = (s) => { state.speed = s; speed.value = String(s); };
+  // The frame whose step holds an event at time t: frame i's clearance covers (i·dt, (i+1)·dt].
+  const frameOf = (t) => Math.max(0, Math.ceil(t / data.dt - 1e-9) - 1);
   const stepSpeed = (d) => setSpeed(speeds[Math.max(0, Math.min(speeds.length - 1, speeds.indexOf(state.speed) + d))]);
 
-  play.addEventListener("click", () => setPlaying(!state.playing));
-  back.addEventListener("click", () => { setPlaying(false); show(state.frame - 1); });
-  fwd.addEventListener("click", () => { setPlaying(false); show(state.frame + 1); });
-  speed.addEventListener("change", () => setSpeed(Number(speed.value)));
-  slider.addEventListener("input", () => show(Number(slider.value)));
-  minLink.addEventListener("click", (e) => { e.preventDefault(); setPlaying(false); show(Math.round(data.min_clearance_time / data.dt)); });
+  play.addEventListener("click", () => setPlaying(!state.playing), on);
+  back.addEventListener("click", () => { setPlaying(false); show(state.frame - 1); }, on);
+  fwd.addEventListener("click", () => { setPlaying(false); show(state.frame + 1); }, on);
+  speed.addEventListener("change", () => setSpeed(Number(speed.value)), on);
+  slider.addEventListener("input", () => show(Number(slider.value)), on);
+  minLink.addEventListener("click", (e) => { e.preventDefault(); setPlaying(false); show(frameOf(data.min_clearance_time)); }, on);
   plots.forEach((p) => p.canvas.addEventListener("click", (e) => {
     const r = p.canvas.getBoundingClientRect();
     setPlaying(false);
     show(p.toFrame(((e.clientX - r.left) / r.width) * p.canvas.width));
-  }));
+  }, on));
   root.tabIndex = 0;
   root.addEventListener("keydown", (e) => {
     const keys = { " ": () => setPlaying(!state.playing), ArrowRight: () => show(state.frame + 1), ArrowLeft: () => show(state.frame - 1),
       "+": () => stepSpeed(1), "=": () => stepSpeed(1), "-": () => stepSpeed(-1), Home: () => show(0), End: () => show(n - 1) };
     if (keys[e.key]) { e.preventDefault(); if (e.key.startsWith("Arrow")) setPlaying(false); keys[e.key](); }
-  });
+  }, on);
   let drag = null;
-  scene.addEventListener("mousedown", (e) => { drag = [e.clientX, e.clientY]; });
-  window.addEventListener("mouseup", () => { drag = null; });
+  scene.addEventListener("mousedown", (e) => { drag = [e.clientX, e.clientY]; }, on);
+  window.addEventListener("mouseup", () => { drag = null; }, on);
   window.addEventListener("mousemove", (e) => {
     if (!drag) return;
     state.pan = [state.pan[0] + e.clientX - drag[0], state.pan[1] + e.clientY - drag[1]];
     drag = [e.clientX, e.clientY];
     drawScene();
-  });
-  scene.addEventListener("wheel", (e) => { e.preventDefault(); state.zoom *= e.deltaY < 0 ? 1.2 : 1 / 1.2; drawScene(); }, { passive: false });
+  }, on);
+  scene.addEventListener("wheel", (e) => { e.preventDefault(); state.zoom *= e.deltaY < 0 ? 1.2 : 1 / 1.2; drawScene(); }, { passive: false, signal: life.signal });
 
   show(0);
   return {
     show, setPlaying, setSpeed, state,
-    frameOf: (t) => Math.round(t / data.dt),
+    frameOf,
+    frameAt: (t) => Math.round(t / data.dt),
     controls: { play, back, fwd, speed, slider, minLink, plots: plots.map((p) => p.canvas), scene },
   };
 }
@@ -254,7 +264,7 @@ function hnStart() {
   root.dataset.minTime = data.min_clearance_time;
   const replay = hnReplay(root, data);
   const hash = new URLSearchParams(location.hash.slice(1));
-  if (hash.has("t")) replay.show(replay.frameOf(Number(hash.get("t"))));
+  if (hash.has("t")) replay.show(replay.frameAt(Number(hash.get("t"))));
   if (hash.has("selftest")) hnSelfTest(replay, root);
   document.body.dataset.ready = "1";
 }

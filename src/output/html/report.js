@@ -15,9 +15,12 @@ function hnReport() {
     : k === "min_clearance_m" ? (1000 * v).toFixed(2)
     : typeof v === "number" && !Number.isInteger(v) ? v.toFixed(4) : String(v);
   function render() {
+    // Missing values last whichever the direction.
     const sorted = rows.slice().sort((a, b) => {
       const x = a[sortKey], y = b[sortKey];
-      const c = x === y ? 0 : x === null ? 1 : y === null ? -1 : x < y ? -1 : 1;
+      const xm = x === null || x === undefined, ym = y === null || y === undefined;
+      if (xm || ym) return xm === ym ? 0 : xm ? 1 : -1;
+      const c = x === y ? 0 : x < y ? -1 : 1;
       return sortUp ? c : -c;
     });
     table.innerHTML = "";
@@ -61,11 +64,11 @@ function hnReport() {
     g.fillStyle = "#fff"; g.fillRect(0, 0, c.width, c.height);
     g.fillStyle = "#333"; g.font = "12px sans-serif"; g.fillText(label, 8, 14);
     if (!v.length) return;
-    const lo = Math.min(...v), hi = Math.max(...v), bins = 30;
+    const lo = v.reduce((a, b) => Math.min(a, b)), hi = v.reduce((a, b) => Math.max(a, b)), bins = 30;
     const w = (hi - lo) / bins || 1;
     const counts = new Array(bins).fill(0);
     v.forEach((x) => counts[Math.min(bins - 1, Math.floor((x - lo) / w))]++);
-    const top = Math.max(...counts);
+    const top = counts.reduce((a, b) => Math.max(a, b));
     counts.forEach((n, i) => {
       const h = (n / top) * (c.height - 40);
       g.fillStyle = "#1e5adc";
@@ -80,12 +83,19 @@ function hnReport() {
   histogram("hn-hist-clearance", rows.map((e) => e.min_clearance_m), "minimum clearance [mm]", 1000);
   const hash = new URLSearchParams(location.hash.slice(1));
   if (hash.has("sort")) {
-    const th = table.querySelector(`th[data-key="${hash.get("sort")}"]`);
-    if (th) th.dispatchEvent(new MouseEvent("click"));
+    // Through the header's own click: once to sort by it (ascending), again for `desc`.
+    const key = hash.get("sort");
+    const click = () => { const th = table.querySelector(`th[data-key="${key}"]`); if (th) th.dispatchEvent(new MouseEvent("click")); };
+    if (key !== sortKey) click();
+    if (hash.get("order") === "desc") click();
   }
   if (hash.has("replay")) {
     const link = table.querySelector(`tr[data-index="${hash.get("replay")}"] .hn-replay-link`);
     if (link) link.dispatchEvent(new MouseEvent("click", { bubbles: true }));
+    if (hash.has("selftest") && document.body.dataset.replaying) {
+      // Open the replay a second time (the first one retires) and check its controls.
+      hnSelfTest(open(Number(hash.get("replay"))), document.getElementById("hn-replay"));
+    }
     if (hash.has("t") && document.body.dataset.replaying) {
       document.getElementById("hn-slider").value = String(Math.round(Number(hash.get("t")) / failures[hash.get("replay")].dt));
       document.getElementById("hn-slider").dispatchEvent(new Event("input"));
