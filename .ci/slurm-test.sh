@@ -81,10 +81,12 @@ python3 - "$WORK/results/merged.json" "$WORK/single.json" <<'PY'
 import json, sys
 def deterministic(path):
     r = json.load(open(path))
-    for key in ("episodes_per_s", "wall_time_s", "controller_step_ns"):
+    # The wall-clock figures (what StressReport::deterministic_view zeroes).
+    for key in ("episodes_per_s", "wall_time_s", "controller_step_ns", "planning"):
         r.pop(key, None)
     for e in r["episodes"]:
-        e.pop("controller_step_ns", None)
+        for key in ("controller_step_ns", "wall_ms", "planning_ms"):
+            e.pop(key, None)
     return r
 merged, single = (deterministic(p) for p in sys.argv[1:3])
 if merged != single:
