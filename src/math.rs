@@ -62,6 +62,20 @@ impl Pose {
     }
 }
 
+/// The closest point of segment [p0, p1] to `c`, as the parameter s ∈ [0, 1].
+#[inline]
+pub fn closest_on_segment(p0: Vec2, p1: Vec2, c: Vec2) -> Real {
+    let d = p1 - p0;
+    let len2 = d.norm_squared();
+    if len2 == 0.0 { 0.0 } else { ((c - p0).dot(&d) / len2).clamp(0.0, 1.0) }
+}
+
+/// The distance from `c` to the segment [p0, p1].
+#[inline]
+pub fn distance_to_segment(c: Vec2, p0: Vec2, p1: Vec2) -> Real {
+    (p0 + (p1 - p0) * closest_on_segment(p0, p1, c) - c).norm()
+}
+
 /// Cross product z-component a × b.
 #[inline]
 pub fn cross(a: Vec2, b: Vec2) -> Real {

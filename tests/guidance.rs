@@ -70,7 +70,7 @@ fn grid_astar(discs: &[Disc], start: Vec2, goal: Vec2, cell: Real) -> Option<Rea
     let leg = |a: Vec2, b: Vec2| (a - b).norm();
     // The legs from the real endpoints to their cells must be free too.
     let clear =
-        |a: Vec2, b: Vec2| discs.iter().all(|d| hybridnav::guidance::distance_to_segment(d.centre, a, b) >= d.radius);
+        |a: Vec2, b: Vec2| discs.iter().all(|d| hybridnav::math::distance_to_segment(d.centre, a, b) >= d.radius);
     if !free[(sy * n + sx) as usize] || !free[(gy * n + gx) as usize] {
         return None;
     }

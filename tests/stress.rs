@@ -39,25 +39,21 @@ fn gen_writes_byte_identical_ron_for_one_seed() {
     assert_eq!(hybridnav(&["check", file.to_str().unwrap()], &[]).status.code(), Some(0), "the written map loads");
 }
 
-/// The same arguments give the same summary for any thread count, run after run.
+/// The same arguments give the same summary for any thread count, run after run, reactive
+/// and guided (where every episode is planned).
 #[test]
 fn summary_is_identical_for_one_and_two_jobs() {
-    let one = report(&hybridnav(&[BATCH, &["--jobs", "1"]].concat(), &[]));
-    let two = report(&hybridnav(&[BATCH, &["--jobs", "2"]].concat(), &[]));
-    let again = report(&hybridnav(&[BATCH, &["--jobs", "2"]].concat(), &[]));
-    assert_eq!(one.summary.maps, 24);
-    assert_eq!(one.deterministic_view(), two.deterministic_view());
-    assert_eq!(two.deterministic_view(), again.deterministic_view());
-}
-
-/// Guided batches too: identical for one and two jobs, every episode planned.
-#[test]
-fn guided_summary_is_identical_for_one_and_two_jobs() {
-    let one = report(&hybridnav(&[BATCH, &["--jobs", "1", "--guidance", "roadmap"]].concat(), &[]));
-    let two = report(&hybridnav(&[BATCH, &["--jobs", "2", "--guidance", "roadmap"]].concat(), &[]));
-    assert_eq!(one.deterministic_view(), two.deterministic_view());
-    assert!(one.episodes.iter().all(|e| e.planned_length_m > 0.0));
-    assert!(one.summary.planning.is_some());
+    for guidance in ["none", "roadmap"] {
+        let run = |jobs: &str| report(&hybridnav(&[BATCH, &["--jobs", jobs, "--guidance", guidance]].concat(), &[]));
+        let (one, two, again) = (run("1"), run("2"), run("2"));
+        assert_eq!(one.summary.maps, 24);
+        assert_eq!(one.deterministic_view(), two.deterministic_view(), "{guidance}");
+        assert_eq!(two.deterministic_view(), again.deterministic_view(), "{guidance}");
+        if guidance == "roadmap" {
+            assert!(one.episodes.iter().all(|e| e.planned_length_m > 0.0));
+            assert!(one.summary.planning.is_some());
+        }
+    }
 }
 
 /// `merge` of three shards (one from `--shard`, one from Slurm's variables, one from a

@@ -437,10 +437,7 @@ fn failure_replay(
     let result = hybridnav::sim::episode::run_map(map, &settings, |r| steps.push(*r));
     let name = record.map.clone().unwrap_or_else(|| format!("map {} (seed {})", record.index, record.seed));
     let title = format!("{name}: {}, {}", result.outcome.label(), result.certificate.verdict.label());
-    let planned = (settings.config.guidance.mode == hybridnav::guidance::GuidanceMode::Roadmap)
-        .then(|| hybridnav::guidance::shortest_path(map, &settings.config).ok())
-        .flatten()
-        .map(|(_, line)| line);
+    let planned = hybridnav::guidance::planned_line(map, &settings.config);
     hybridnav::output::html::ReplayData::new(
         &title,
         map,

@@ -111,10 +111,7 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
         settings.controller.label(),
         &result,
     );
-    let planned = (keep_records && c.guidance.mode == hybridnav::guidance::GuidanceMode::Roadmap)
-        .then(|| hybridnav::guidance::shortest_path(&map, c).ok())
-        .flatten()
-        .map(|(_, line)| line);
+    let planned = keep_records.then(|| hybridnav::guidance::planned_line(&map, c)).flatten();
     let planned = planned.as_ref().map(|l| l.points());
     let title =
         format!("{label}: {} / {} — {}, {}", report.controller, report.selection, report.outcome, report.verdict);

@@ -37,7 +37,7 @@ mod tangent_graph;
 
 pub use disc_grid::Disc;
 pub use path::Polyline;
-pub use tangent_graph::{DEFAULT_BUDGET, NoPlan, Piece, PlannedPath, TangentGraph, distance_to_segment};
+pub use tangent_graph::{DEFAULT_BUDGET, NoPlan, Piece, PlannedPath, TangentGraph};
 
 use crate::config::Config;
 use crate::controller::ObstacleSet;
@@ -287,6 +287,12 @@ impl Guide {
 pub fn shortest_path(map: &Map, config: &Config) -> Result<(PlannedPath, Polyline), NoPlan> {
     let guide = Guide::new(map, &ObstacleSet::for_map(map, config), config).map_err(|(u, _)| u)?;
     Ok((guide.plan, guide.line))
+}
+
+/// The polyline a guided run of `map` follows first, for pictures: `None` without guidance
+/// or without a plan.
+pub fn planned_line(map: &Map, config: &Config) -> Option<Polyline> {
+    (config.guidance.mode == GuidanceMode::Roadmap).then(|| shortest_path(map, config).ok()).flatten().map(|(_, l)| l)
 }
 
 /// The shortest path from `from` to `to` on `graph`, with the discs that hold `from` first

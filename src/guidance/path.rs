@@ -2,7 +2,7 @@
 //! arc length, the robot's progress along it, and the carrot a look-ahead ahead.
 
 use super::tangent_graph::PlannedPath;
-use crate::math::{Real, Vec2};
+use crate::math::{Real, Vec2, closest_on_segment};
 
 /// Largest angle between samples of an arc \[rad\]: the chord strays at most R·(1 − cos 0.1),
 /// 0.5 % of the radius, inside the arc (so towards its disc by at most that).
@@ -69,10 +69,7 @@ impl Polyline {
             if self.along[k] > to {
                 break;
             }
-            let (a, b) = (self.points[k], self.points[k + 1]);
-            let ab = b - a;
-            let len2 = ab.norm_squared();
-            let t = if len2 > 0.0 { ((p - a).dot(&ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
+            let t = closest_on_segment(self.points[k], self.points[k + 1], p);
             let s = (self.along[k] + t * (self.along[k + 1] - self.along[k])).clamp(from, to);
             let distance = (self.point_at(s) - p).norm();
             if distance < best.1 {

@@ -17,7 +17,7 @@
 //! a disc inside another is dropped whole. Touching is allowed (clearance exactly δ).
 
 use super::disc_grid::{Disc, DiscGrid};
-use crate::math::{Real, Vec2};
+use crate::math::{Real, Vec2, distance_to_segment};
 use rustc_hash::FxHashMap;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -149,28 +149,21 @@ impl TangentGraph {
 
     /// Whether the segment `a`–`b` stays outside every disc (touching allowed), ignoring `skip`.
     pub fn segment_free(&self, a: Vec2, b: Vec2, skip: [u32; 2]) -> bool {
-        self.segment_free_counted(a, b, skip).0
+        self.segment_free_counted(a, b, |k| skip.contains(&(k as u32))).0
     }
 
     /// Whether the segment from `a` to `b` stays outside every disc that does not hold `a`
     /// (touching allowed): what a robot inside a disc sees ahead of it.
     pub fn segment_free_from(&self, a: Vec2, b: Vec2) -> bool {
-        !self
-            .grid
-            .any_near_segment(a, b, |k| {
-                let d = self.discs[k];
-                !self.inside[k]
-                    && (a - d.centre).norm() >= d.radius
-                    && distance_to_segment(d.centre, a, b) < d.radius - EPS
-            })
-            .0
+        self.segment_free_counted(a, b, |k| (a - self.discs[k].centre).norm() < self.discs[k].radius).0
     }
 
-    /// [`TangentGraph::segment_free`] and the grid cells it walked.
-    fn segment_free_counted(&self, a: Vec2, b: Vec2, skip: [u32; 2]) -> (bool, u64) {
+    /// Whether `a`–`b` stays outside every disc but those `ignored` (and those inside
+    /// another), and the grid cells the test walked.
+    fn segment_free_counted(&self, a: Vec2, b: Vec2, ignored: impl Fn(usize) -> bool) -> (bool, u64) {
         let (hit, walked) = self.grid.any_near_segment(a, b, |k| {
             let d = self.discs[k];
-            !skip.contains(&(k as u32)) && !self.inside[k] && distance_to_segment(d.centre, a, b) < d.radius - EPS
+            !self.inside[k] && !ignored(k) && distance_to_segment(d.centre, a, b) < d.radius - EPS
         });
         (!hit, walked)
     }
@@ -203,14 +196,6 @@ pub enum NoPlan {
     Unreachable,
     /// The search ran out of its budget first: undecided.
     Budget,
-}
-
-/// The distance from `p` to the segment `a`–`b`.
-pub fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> Real {
-    let ab = b - a;
-    let len2 = ab.norm_squared();
-    let t = if len2 > 0.0 { ((p - a).dot(&ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
-    (a + ab * t - p).norm()
 }
 
 /// The tangent points (on `a`, on `b`) of bitangent `kind` of two discs: kinds 0–1 are the outer
@@ -337,7 +322,7 @@ impl<'a> Search<'a> {
 
     /// [`TangentGraph::segment_free`], charged by the cells it walked.
     fn free(&mut self, a: Vec2, b: Vec2, skip: [u32; 2]) -> bool {
-        let (free, walked) = self.graph.segment_free_counted(a, b, skip);
+        let (free, walked) = self.graph.segment_free_counted(a, b, |k| skip.contains(&(k as u32)));
         self.charge(walked);
         free
     }

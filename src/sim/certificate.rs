@@ -2,7 +2,7 @@
 //! over the continuous motion between steps.
 
 use crate::math::glam_boundary::to_glam;
-use crate::math::{Real, Vec2};
+use crate::math::{Real, Vec2, closest_on_segment};
 use crate::scenario::Obstacle;
 use parry2d_f64::bounding_volume::Aabb;
 use parry2d_f64::math::{Pose as GlamPose, Vector as GlamVec2};
@@ -74,14 +74,6 @@ pub struct Certificate {
     max_obstacle_radius: Real,
     prev: (Real, Vec2, Real),
     report: CertificateReport,
-}
-
-/// The closest point of segment [p0, p1] to `c`, as the parameter s ∈ [0, 1].
-#[inline]
-fn closest_on_segment(p0: Vec2, p1: Vec2, c: Vec2) -> Real {
-    let d = p1 - p0;
-    let len2 = d.norm_squared();
-    if len2 == 0.0 { 0.0 } else { ((c - p0).dot(&d) / len2).clamp(0.0, 1.0) }
 }
 
 impl Certificate {

@@ -267,21 +267,15 @@ fn drive<P: Plant>(
     let target = map.target.to_vec();
     let obstacles = ObstacleSet::for_map(map, c);
     let mut certificate = Certificate::new(&map.obstacles, rr, c.selection.safety_margin, map.start.position());
-    // An undecided plan (budget spent) leaves the run reactive; its time still counts.
-    let mut undecided_ms = 0.0;
-    let mut plan = PlanStatus::Off;
-    let mut guide = match c.guidance.mode {
-        GuidanceMode::None => None,
+    // A plan that failed (no path, or the budget spent) leaves no guide; its time still counts.
+    let mut failed_plan_ms = 0.0;
+    let (mut guide, plan) = match c.guidance.mode {
+        GuidanceMode::None => (None, PlanStatus::Off),
         GuidanceMode::Roadmap => match Guide::new(map, &obstacles, c) {
-            Ok(guide) => {
-                plan = PlanStatus::Planned;
-                Some(guide)
-            }
-            Err((NoPlan::Unreachable, spent)) => return unreachable(plant.pose(), target, spent, &certificate),
-            Err((NoPlan::Budget, spent)) => {
-                undecided_ms = spent.as_secs_f64() * 1e3;
-                plan = PlanStatus::Undecided;
-                None
+            Ok(guide) => (Some(guide), PlanStatus::Planned),
+            Err((why, spent)) => {
+                failed_plan_ms = spent.as_secs_f64() * 1e3;
+                (None, if why == NoPlan::Unreachable { PlanStatus::Unreachable } else { PlanStatus::Undecided })
             }
         },
     };
@@ -305,6 +299,9 @@ fn drive<P: Plant>(
     let mut controller_ns = 0u128;
     let mut steps = 0;
     let outcome = loop {
+        if plan == PlanStatus::Unreachable {
+            break Outcome::Unreachable;
+        }
         let distance = (pose.position() - target).norm();
         best = best.min(guide.as_ref().map_or(distance, Guide::remaining));
         // The certificate first: a step that touched an obstacle on its way to the goal ends
@@ -393,40 +390,11 @@ fn drive<P: Plant>(
         max_tracking_error_m: max_tracking,
         mean_tracking_error_m: if tracking_steps > 0 { tracking_sum / tracking_steps as Real } else { 0.0 },
         controller_step_ns: if steps > 0 { controller_ns as Real * period as Real / steps as Real } else { 0.0 },
-        planning_ms: guide.as_ref().map_or(undecided_ms, |g| g.planning_time().as_secs_f64() * 1e3),
+        planning_ms: guide.as_ref().map_or(failed_plan_ms, |g| g.planning_time().as_secs_f64() * 1e3),
         planned_length_m: planned_length,
         replans: guide.as_ref().map_or(0, Guide::replans),
         plan,
         wall_ms: began.elapsed().as_secs_f64() * 1e3,
-        certificate: *certificate.report(),
-    }
-}
-
-/// The result of a run whose target no path reaches: no step taken.
-fn unreachable(
-    pose: Pose,
-    target: crate::math::Vec2,
-    spent: std::time::Duration,
-    certificate: &Certificate,
-) -> EpisodeResult {
-    EpisodeResult {
-        outcome: Outcome::Unreachable,
-        sim_time_s: 0.0,
-        steps: 0,
-        path_length_m: 0.0,
-        final_distance_m: (pose.position() - target).norm(),
-        final_pose: pose,
-        avoidance_activations: 0,
-        mode_switches: 0,
-        max_wheel_accel: 0.0,
-        max_tracking_error_m: 0.0,
-        mean_tracking_error_m: 0.0,
-        controller_step_ns: 0.0,
-        planning_ms: spent.as_secs_f64() * 1e3,
-        planned_length_m: 0.0,
-        replans: 0,
-        plan: PlanStatus::Unreachable,
-        wall_ms: spent.as_secs_f64() * 1e3,
         certificate: *certificate.report(),
     }
 }
