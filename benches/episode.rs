@@ -1,6 +1,12 @@
-//! Whole-episode benches: `maps/cluttered-room.ron`, and 100 sparse stress maps on one thread.
+//! Whole-episode benches: `maps/cluttered-room.ron`, and 100 sparse stress maps on one thread,
+//! a world per episode (K = 1) and K episodes per rapier world, each beside its physics floor
+//! (bare rapier replaying the same runs' velocity changes with the same bodies). Throughput
+//! is in episodes.
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use hybridnav::experiments::bench::fixtures::{record_episode, replay_shared};
+use hybridnav::experiments::bench::world_batch::{replay_alone, run_maps_alone, run_maps_shared};
+use hybridnav::experiments::stress::DEFAULT_WORLD_BATCH;
 use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
 use hybridnav::sim::episode::{RunSettings, run_map};
 use hybridnav::{Config, ControllerKind, Map};
@@ -20,6 +26,17 @@ fn episodes(c: &mut Criterion) {
     group.bench_function("sparse_stress_100_maps", |b| {
         b.iter(|| maps.iter().map(|m| run_map(black_box(m), &settings, |_| {}).steps).sum::<usize>())
     });
+    group.finish();
+
+    let mut group = c.benchmark_group("world_batch");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(maps.len() as u64));
+    let k = DEFAULT_WORLD_BATCH;
+    group.bench_function("closed_loop_k1", |b| b.iter(|| run_maps_alone(black_box(&maps), &config)));
+    group.bench_function(format!("closed_loop_k{k}"), |b| b.iter(|| run_maps_shared(black_box(&maps), &config, k)));
+    let recorded: Vec<_> = maps.iter().map(|m| record_episode(m, &config)).collect();
+    group.bench_function("bare_rapier_k1", |b| b.iter(|| replay_alone(black_box(&recorded), &config)));
+    group.bench_function(format!("bare_rapier_k{k}"), |b| b.iter(|| replay_shared(black_box(&recorded), &config, k)));
     group.finish();
 }
 

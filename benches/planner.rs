@@ -1,5 +1,5 @@
 //! The guidance planner: one tangent-graph plan per map, on dense clutter of 30, 300 and 3 000
-//! obstacles (the dense-30 density over a larger square) and on BARN world 24, beside the
+//! obstacles (the dense-30 density over a larger square) and on BARN world 58, beside the
 //! guided episode of that world (the share planning takes of an episode).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
@@ -34,15 +34,15 @@ fn planner(c: &mut Criterion) {
             b.iter(|| TangentGraph::new(black_box(d.clone())).plan(start, target).map(|p| p.length))
         });
     }
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/barn/barn-24.ron");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/barn/barn-58.ron");
     let barn = Map::load(&path, config.robot.body_radius).expect("shipped map");
     group.sample_size(30);
-    group.bench_function("barn-24", |b| {
+    group.bench_function("barn-58", |b| {
         b.iter(|| hybridnav::guidance::shortest_path(black_box(&barn), &config).map(|(p, _)| p.length))
     });
     let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
     group.sample_size(10);
-    group.bench_function("barn-24 guided episode", |b| b.iter(|| run_map(black_box(&barn), &settings, |_| {}).steps));
+    group.bench_function("barn-58 guided episode", |b| b.iter(|| run_map(black_box(&barn), &settings, |_| {}).steps));
     group.finish();
 }
 

@@ -187,7 +187,7 @@ fn report_page_sorts_and_replays_a_failure() {
         .filter(|e| e["outcome"] != "reached" || e["verdict"] == "collision")
         .map(|e| e["index"].as_u64().unwrap())
         .collect();
-    assert!(!failing.is_empty(), "barn-24 fails without guidance");
+    assert!(!failing.is_empty(), "barn-58 fails without guidance");
     let shortest = episodes
         .iter()
         .min_by(|a, b| a["path_length_m"].as_f64().unwrap().total_cmp(&b["path_length_m"].as_f64().unwrap()))

@@ -123,7 +123,7 @@ proptest! {
         let set = ObstacleSet::for_map(&map, &config);
         let target = map.target.to_vec();
         for p in hybridnav::experiments::bench::fixtures::probe_poses(&map, 50, seed) {
-            let grid = set.select_by_rule(rule, p.position(), target).map(|a| a.index);
+            let grid = set.select_by_grid(rule, p.position(), target).map(|a| a.index);
             let scan = set.select_by_scan(rule, p.position(), target).map(|a| a.index);
             prop_assert_eq!(grid, scan, "at {:?}", p);
         }

@@ -56,6 +56,20 @@ fn summary_is_identical_for_one_and_two_jobs() {
     }
 }
 
+/// `--world-batch` changes how many episodes share a rapier world, never the summary; 0 is a
+/// usage error naming the flag, with nothing on stdout.
+#[test]
+fn world_batch_does_not_change_the_summary() {
+    let run = |k: &str| report(&hybridnav(&[BATCH, &["--jobs", "2", "--world-batch", k]].concat(), &[]));
+    let one = run("1");
+    assert_eq!(one.deterministic_view(), run("16").deterministic_view());
+    assert_eq!(one.deterministic_view(), run("5").deterministic_view());
+    let bad = hybridnav(&[BATCH, &["--world-batch", "0"]].concat(), &[]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(bad.stdout.is_empty());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--world-batch"), "{}", String::from_utf8_lossy(&bad.stderr));
+}
+
 /// `merge` of three shards (one from `--shard`, one from Slurm's variables, one from a
 /// Kubernetes index) is the unsharded summary.
 #[test]

@@ -41,3 +41,5 @@ mod robustness;
 mod sliding_mode;
 /// Stress batches: determinism, shards and merge, failure capture.
 mod stress;
+/// Many episodes in one rapier world: every map's lone result, bit for bit.
+mod world_batch;

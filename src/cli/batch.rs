@@ -6,7 +6,7 @@ use clap::{Args, ValueEnum};
 use hybridnav::controller::Tracker;
 use hybridnav::experiments::stress::shrink::write_failure;
 use hybridnav::experiments::stress::summary::{BatchSettings, UnloadedMap};
-use hybridnav::experiments::stress::{Shard, StressReport, StressSpec, run_batch};
+use hybridnav::experiments::stress::{DEFAULT_WORLD_BATCH, Shard, StressReport, StressSpec, run_batch};
 use hybridnav::experiments::sweep::{SweepParam, run_sweep};
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
@@ -78,6 +78,11 @@ pub(crate) struct MapSetArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "J")]
     jobs: Option<usize>,
+    /// Episodes that share one rapier world, each in its own region (1: a world per
+    /// episode). The results do not depend on it.
+    #[arg(long, value_name = "K", default_value_t = DEFAULT_WORLD_BATCH,
+          value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=4096))]
+    world_batch: usize,
 }
 
 /// The most maps one process runs: each is generated before the batch starts (about 1 KB
@@ -169,6 +174,11 @@ impl MapSetArgs {
             })
             .collect();
         Ok(BatchMaps { maps, set: Some(set), unloaded })
+    }
+
+    /// The batch of `maps` maps from `--seed`, `--world-batch` episodes to a rapier world.
+    fn spec(&self, maps: usize, clutter: ClutterSpec, settings: RunSettings, shard: Shard) -> StressSpec {
+        StressSpec { maps, seed: self.seed, clutter, settings, shard, world_batch: self.world_batch }
     }
 
     /// The worker pool of `--jobs` threads.
@@ -309,7 +319,7 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         if args.compare { SelectionRule::Proposed } else { args.selection.map_or(config.selection.rule, Into::into) };
     let main = args.controllers.first().copied().unwrap_or(args.controller);
     let settings = RunSettings::new(config, Some(rule), main.into());
-    let spec = StressSpec { maps: count, seed: args.set.seed, clutter, settings, shard };
+    let spec = args.set.spec(count, clutter, settings, shard);
     let fingerprint = set.as_ref().map(MapSet::fingerprint);
     let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
     let maps = &batch_maps.maps;
@@ -517,7 +527,7 @@ pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
     let pool = args.set.pool()?;
     let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
     let settings = RunSettings::new(config, None, args.controller.into());
-    let spec = StressSpec { maps: count, seed: args.set.seed, clutter, settings, shard: Shard::ALL };
+    let spec = args.set.spec(count, clutter, settings, Shard::ALL);
     let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
     let bar = ProgressBar::new((batch_maps.maps.len() * args.levels.len() * trackers.len()) as u64);
     bar.set_style(
@@ -583,7 +593,7 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
     let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
     let rungs = ladder(&config);
     let settings = RunSettings::new(config.clone(), None, hybridnav::ControllerKind::Hybrid);
-    let spec = StressSpec { maps: count, seed: args.set.seed, clutter, settings, shard: Shard::ALL };
+    let spec = args.set.spec(count, clutter, settings, Shard::ALL);
     let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
     let maps = &batch_maps.maps;
     let bar = ProgressBar::new((maps.len() * rungs.len()) as u64);

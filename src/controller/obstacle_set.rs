@@ -208,14 +208,29 @@ impl ObstacleSet {
         nearest_annoying(rule, robot, target, discs, self.detection_margin)
     }
 
-    /// The paper's choice through the grid (what [`ObstacleSet::select`] falls back to).
+    /// The paper's choice (what [`ObstacleSet::select`] falls back to): by the scan for up to
+    /// `SCAN_LIMIT` (128) obstacles, through the grid for more. Both give the same obstacle.
     pub fn select_by_rule(&self, rule: SelectionRule, robot: Vec2, target: Vec2) -> Option<Annoyance> {
+        if self.obstacles.len() <= SCAN_LIMIT {
+            self.select_by_scan(rule, robot, target)
+        } else {
+            self.select_by_grid(rule, robot, target)
+        }
+    }
+
+    /// The paper's choice through the grid.
+    pub fn select_by_grid(&self, rule: SelectionRule, robot: Vec2, target: Vec2) -> Option<Annoyance> {
         match rule {
             SelectionRule::Proposed => self.nearest_on_segment(robot, target),
             SelectionRule::Standard => self.nearest_around_robot(robot, target),
         }
     }
 }
+
+/// Up to this many obstacles, action selection tests them all: the grid walk's fixed cost
+/// (about 250 ns) is more than a scan of 100 obstacles (measured: 54 against 288 ns at 20
+/// obstacles, 330 against 607 ns at 100; the two meet near 200).
+pub const SCAN_LIMIT: usize = 128;
 
 /// The parameter range [t0, t1] ⊂ [0, 1] of the segment `start + t·seg` inside the box
 /// (lo, hi), or `None` when it misses the box (Liang–Barsky).

@@ -43,6 +43,8 @@ pub struct RunReport<'a> {
     pub max_tracking_error_m: f64,
     /// Mean controller step \[ns\] (wall clock).
     pub controller_step_ns: f64,
+    /// Wall-clock time of the whole run, planning included \[ms\] (not deterministic).
+    pub wall_ms: f64,
     /// First contact, if any.
     pub contact: Option<crate::sim::certificate::Contact>,
     /// Under guidance: the first planned path's length \[m\], the planning time \[ms\] (wall
@@ -92,6 +94,7 @@ impl<'a> RunReport<'a> {
             max_wheel_accel: result.max_wheel_accel,
             max_tracking_error_m: result.max_tracking_error_m,
             controller_step_ns: result.controller_step_ns,
+            wall_ms: result.wall_ms,
             contact: c.contact,
             guidance: (result.plan != crate::sim::episode::PlanStatus::Off).then_some(GuidanceReport {
                 plan: result.plan,

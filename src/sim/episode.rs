@@ -1,15 +1,13 @@
 //! The closed loop (Figure 2) and its outcome (SPEC §7). Outcomes are values, not errors.
 
 use crate::config::Config;
-use crate::controller::ObstacleSet;
-use crate::controller::{ControlOutput, Controller, ControllerKind, Mode};
-use crate::guidance::{GuidanceMode, Guide, NoPlan};
+use crate::controller::{ControlOutput, Controller, ControllerKind};
 use crate::math::{ParamError, check_finite, check_positive, check_range};
 use crate::math::{Pose, Real};
 use crate::paper::action_selection::SelectionRule;
 use crate::scenario::map::Map;
-use crate::sim::certificate::{Certificate, CertificateReport, Verdict};
-use crate::sim::disturbance::Disturbance;
+use crate::sim::certificate::{CertificateReport, Verdict};
+use crate::sim::closed_loop::ClosedLoop;
 use crate::sim::plant::{KinematicPlant, Plant, RapierPlant};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -149,7 +147,8 @@ pub struct EpisodeResult {
     pub max_tracking_error_m: Real,
     /// Mean tracking error ‖(xe, ye)‖ over the avoidance steps \[m\] (0 without avoidance).
     pub mean_tracking_error_m: Real,
-    /// Mean wall-clock time of one controller step \[ns\] (not deterministic).
+    /// Mean wall-clock time of one controller step \[ns\], from every
+    /// [`crate::sim::closed_loop::TIMING_SAMPLE`]-th call (not deterministic).
     pub controller_step_ns: Real,
     /// Wall-clock time spent planning, replans included \[ms\] (0 without guidance; not
     /// deterministic).
@@ -160,7 +159,8 @@ pub struct EpisodeResult {
     pub replans: u32,
     /// What guidance planned.
     pub plan: PlanStatus,
-    /// Wall-clock time of the whole run, planning included \[ms\] (not deterministic).
+    /// Wall-clock time of the whole run, planning included \[ms\]; in a shared world, its
+    /// share of the world's steps (not deterministic).
     pub wall_ms: Real,
     /// The clearance certificate.
     pub certificate: CertificateReport,
@@ -253,7 +253,7 @@ pub fn run_with(
     }
 }
 
-/// The closed loop: control, step, certify, until an outcome.
+/// The closed loop on a lone plant: control, step, certify, until an outcome.
 fn drive<P: Plant>(
     plant: &mut P,
     map: &Map,
@@ -262,139 +262,13 @@ fn drive<P: Plant>(
     mut observe: impl FnMut(&StepRecord),
 ) -> EpisodeResult {
     let began = Instant::now();
-    let c = &settings.config;
-    let rr = c.robot.body_radius;
-    let target = map.target.to_vec();
-    let obstacles = ObstacleSet::for_map(map, c);
-    let mut certificate = Certificate::new(&map.obstacles, rr, c.selection.safety_margin, map.start.position());
-    // A plan that failed (no path, or the budget spent) leaves no guide; its time still counts.
-    let mut failed_plan_ms = 0.0;
-    let (mut guide, plan) = match c.guidance.mode {
-        GuidanceMode::None => (None, PlanStatus::Off),
-        GuidanceMode::Roadmap => match Guide::new(map, &obstacles, c) {
-            Ok(guide) => (Some(guide), PlanStatus::Planned),
-            Err((why, spent)) => {
-                failed_plan_ms = spent.as_secs_f64() * 1e3;
-                (None, if why == NoPlan::Unreachable { PlanStatus::Unreachable } else { PlanStatus::Undecided })
-            }
-        },
-    };
-    let planned_length = guide.as_ref().map_or(0.0, |g| g.plan().length);
-    let dt = plant.time_step();
-    let mut disturbance = Disturbance::new(&c.disturbance, settings.noise_seed);
-    let period = c.disturbance.control_period.map_or(1, |p| ((p / dt).round() as usize).max(1));
-    let max_steps = (c.episode.time_limit / dt).ceil() as usize;
-    let stuck_steps = ((c.episode.stuck_window / dt).round() as usize).max(1);
-
-    let mut pose = plant.pose();
-    // Progress is the distance to go: along the path under guidance, else straight.
-    let mut best = guide.as_ref().map_or((pose.position() - target).norm(), Guide::remaining);
-    let mut best_at_checkpoint = best;
-    let mut path_length = 0.0;
-    let (mut activations, mut switches) = (0, 0);
-    let mut last: Option<ControlOutput> = None;
-    let mut max_accel: Real = 0.0;
-    let mut max_tracking: Real = 0.0;
-    let (mut tracking_sum, mut tracking_steps) = (0.0, 0usize);
-    let mut controller_ns = 0u128;
-    let mut steps = 0;
-    let outcome = loop {
-        if plan == PlanStatus::Unreachable {
-            break Outcome::Unreachable;
-        }
-        let distance = (pose.position() - target).norm();
-        best = best.min(guide.as_ref().map_or(distance, Guide::remaining));
-        // The certificate first: a step that touched an obstacle on its way to the goal ends
-        // the run as a collision, never as `reached`.
-        if certificate.report().verdict == Verdict::Collision && c.episode.stop_on_collision {
-            break Outcome::Collision;
-        }
-        if distance <= c.episode.goal_tolerance {
-            break Outcome::Reached;
-        }
-        if steps >= max_steps {
-            break Outcome::Timeout;
-        }
-        if steps > 0 && steps % stuck_steps == 0 {
-            if best_at_checkpoint - best < c.episode.stuck_progress {
-                break Outcome::Stuck;
-            }
-            best_at_checkpoint = best;
-        }
-        let control = match last {
-            Some(held) if steps % period != 0 => held,
-            _ => {
-                let seen = disturbance.measure(pose);
-                let aim = match guide.as_mut() {
-                    None => target,
-                    Some(g) => {
-                        let (replans, before) = (g.replans(), g.remaining());
-                        let aim = g.aim(seen, dt * period as Real);
-                        if g.replans() != replans {
-                            // A new path measures what is left afresh: shift the progress
-                            // count by the jump, keeping the progress made in this window.
-                            let shift = g.remaining() - before;
-                            best += shift;
-                            best_at_checkpoint += shift;
-                        }
-                        aim
-                    }
-                };
-                let started = Instant::now();
-                let control = controller.step(seen, aim, &obstacles, dt * period as Real);
-                controller_ns += started.elapsed().as_nanos();
-                control
-            }
-        };
-        if let Some(prev) = last {
-            if prev.mode != control.mode {
-                switches += 1;
-            }
-            let accel =
-                (control.wheels.right - prev.wheels.right).abs().max((control.wheels.left - prev.wheels.left).abs())
-                    / dt;
-            max_accel = max_accel.max(accel);
-        }
-        if control.mode == Mode::Avoidance && last.is_none_or(|p| p.obstacle != control.obstacle) {
-            activations += 1;
-        }
-        if let Some(e) = control.tracking {
-            max_tracking = max_tracking.max(e.distance());
-            tracking_sum += e.distance();
-            tracking_steps += 1;
-        }
-        plant.step(disturbance.actuate(control.wheels, dt));
-        steps += 1;
-        let time = steps as Real * dt;
+    let mut run =
+        ClosedLoop::new(map, &settings.config, settings.noise_seed, controller, plant.time_step(), plant.pose());
+    while let Some(wheels) = run.command() {
+        plant.step(wheels);
         let next = plant.pose();
-        path_length += (next.position() - pose.position()).norm();
-        let clearance = certificate.observe_bent(time, next.position(), plant.bend(pose, next));
-        if plant.in_contact() {
-            certificate.note_plant_contact(time, next.position());
-        }
-        observe(&StepRecord { time: time - dt, pose, control, clearance });
-        last = Some(control);
-        pose = next;
-    };
-    let final_distance = (pose.position() - target).norm();
-    EpisodeResult {
-        outcome,
-        sim_time_s: steps as Real * dt,
-        steps,
-        path_length_m: path_length,
-        final_distance_m: final_distance,
-        final_pose: pose,
-        avoidance_activations: activations,
-        mode_switches: switches,
-        max_wheel_accel: max_accel,
-        max_tracking_error_m: max_tracking,
-        mean_tracking_error_m: if tracking_steps > 0 { tracking_sum / tracking_steps as Real } else { 0.0 },
-        controller_step_ns: if steps > 0 { controller_ns as Real * period as Real / steps as Real } else { 0.0 },
-        planning_ms: guide.as_ref().map_or(failed_plan_ms, |g| g.planning_time().as_secs_f64() * 1e3),
-        planned_length_m: planned_length,
-        replans: guide.as_ref().map_or(0, Guide::replans),
-        plan,
-        wall_ms: began.elapsed().as_secs_f64() * 1e3,
-        certificate: *certificate.report(),
+        let record = run.advance(next, plant.bend(run.pose(), next), plant.in_contact());
+        observe(&record);
     }
+    run.finish(began.elapsed().as_secs_f64() * 1e3)
 }

@@ -2,9 +2,11 @@
 //! certificate, and the closed loop of one episode.
 
 pub mod certificate;
+pub mod closed_loop;
 pub mod disturbance;
 pub mod episode;
 pub mod plant;
+pub mod world_batch;
 
 pub use certificate::{Certificate, CertificateReport, Verdict};
 pub use disturbance::{Disturbance, DisturbanceParams};

@@ -5,12 +5,12 @@
 
 use crate::config::Config;
 use crate::controller::{ControllerKind, HybridController};
-use crate::math::glam_boundary::to_glam;
 use crate::math::{Pose, Real, Vec2};
 use crate::paper::limit_cycle::{Direction, LimitCycle};
 use crate::paper::robot::WheelSpeeds;
 use crate::scenario::{Map, Obstacle, Point};
 use crate::sim::episode::{RunSettings, run_map};
+use crate::sim::plant::{Regions, RobotBody, empty_world};
 use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
 use std::time::Instant;
@@ -136,31 +136,16 @@ impl AvoidanceBench {
 /// with its velocity set from outside (no wheel model, controller or certificate): the floor.
 pub struct BareWorld {
     world: rapier2d_f64::prelude::PhysicsWorld,
-    robot: rapier2d_f64::prelude::RigidBodyHandle,
+    robot: RobotBody,
 }
 
 impl BareWorld {
     /// The world of `map`, built as [`crate::sim::RapierPlant`] builds it.
     pub fn new(map: &Map, config: &Config) -> Self {
-        use rapier2d_f64::prelude::*;
-        let mut world = PhysicsWorld::new();
-        world.gravity = Vector::ZERO;
-        world.integration_parameters.dt = config.plant.time_step;
-        world.integration_parameters.length_unit = config.plant.length_unit;
-        for o in &map.obstacles {
-            let collider =
-                ColliderBuilder::ball(o.radius).translation(to_glam(o.centre())).friction(0.0).restitution(0.0);
-            let _ = world.insert_collider(collider, None);
-        }
-        let body = RigidBodyBuilder::dynamic()
-            .translation(to_glam(map.start.position()))
-            .rotation(map.start.heading)
-            .can_sleep(false)
-            .ccd_enabled(config.plant.ccd)
-            .soft_ccd_prediction(config.plant.soft_ccd_distance);
-        let collider =
-            ColliderBuilder::ball(config.robot.body_radius).mass(config.plant.mass).friction(0.0).restitution(0.0);
-        let (robot, _) = world.insert(body, collider);
+        let mut world = empty_world(config);
+        let regions = Regions::for_maps([(map.start.position(), &map.obstacles[..])], config);
+        let offset = regions.offset(0, map.start.position(), &map.obstacles, config);
+        let robot = RobotBody::insert(&mut world, config, map.start, &map.obstacles, offset);
         Self { world, robot }
     }
 
@@ -169,12 +154,50 @@ impl BareWorld {
     /// of body state per step as the wheel model makes.
     pub fn step_with(&mut self, set: bool, linvel: Vec2, angvel: Real) {
         if set {
-            let body = &mut self.world.bodies[self.robot];
-            body.set_linvel(to_glam(linvel), true);
-            body.set_angvel(angvel, true);
+            self.robot.set_velocity(&mut self.world, linvel, angvel);
         }
         self.world.step();
     }
+}
+
+/// Recorded episodes replayed in one shared world the way [`crate::sim::world_batch`] runs
+/// them (up to K at once, each in its own region, the next taking a finished one's region),
+/// with each body's recorded velocity set on its actuated steps: the batched physics floor.
+pub fn replay_shared(episodes: &[RecordedEpisode], config: &Config, capacity: usize) -> usize {
+    let regions = Regions::for_maps(episodes.iter().map(|e| (e.map.start.position(), &e.map.obstacles[..])), config);
+    let capacity = capacity.clamp(1, regions.capacity());
+    let mut world = empty_world(config);
+    let mut queue = episodes.iter().filter(|e| !e.velocities.is_empty());
+    let mut slots: Vec<Option<(RobotBody, &RecordedEpisode, usize)>> = Vec::with_capacity(capacity);
+    let insert = |world: &mut rapier2d_f64::prelude::PhysicsWorld, region: usize, e: &RecordedEpisode| {
+        let offset = regions.offset(region, e.map.start.position(), &e.map.obstacles, config);
+        RobotBody::insert(world, config, e.map.start, &e.map.obstacles, offset)
+    };
+    for region in 0..capacity {
+        slots.push(queue.next().map(|e| (insert(&mut world, region, e), e, 0)));
+    }
+    let mut world_steps = 0;
+    while slots.iter().any(Option::is_some) {
+        for (body, e, step) in slots.iter().flatten() {
+            if e.actuated[*step] {
+                let (v, w) = e.velocities[*step];
+                body.set_velocity(&mut world, v, w);
+            }
+        }
+        world.step();
+        world_steps += 1;
+        for (region, slot) in slots.iter_mut().enumerate() {
+            let Some((_, e, step)) = slot.as_mut() else { continue };
+            *step += 1;
+            if *step == e.velocities.len() {
+                if let Some((body, _, _)) = slot.take() {
+                    body.remove(&mut world);
+                }
+                *slot = queue.next().map(|e| (insert(&mut world, region, e), e, 0));
+            }
+        }
+    }
+    world_steps
 }
 
 /// A real episode of the default controller on the rapier plant, recorded step by step: what

@@ -5,6 +5,7 @@
 
 #[doc(hidden)]
 pub mod fixtures;
+pub mod world_batch;
 
 use crate::config::Config;
 use crate::controller::{ControllerKind, HybridController, ObstacleSet};
@@ -59,6 +60,8 @@ pub struct QuickBench {
     pub selection_ns_100000: Real,
     /// The replayed scenes.
     pub scenes: Vec<SceneBench>,
+    /// Episodes per second with a world per episode and with K per world.
+    pub world_batch: world_batch::WorldBatchBench,
 }
 
 /// Median over `batches` passes of the time per step of `pass` over `steps` steps, each pass
@@ -186,5 +189,14 @@ pub fn quick_bench(config: &Config) -> QuickBench {
         .into_iter()
         .map(|(name, map)| scene_bench(name, &record_episode(&map, config), config))
         .collect();
-    QuickBench { fuzzy_step_ns, attraction_step_ns, avoidance_step_ns, selection_ns_100, selection_ns_100000, scenes }
+    let world_batch = world_batch::world_batch_bench(config, 100, crate::experiments::stress::DEFAULT_WORLD_BATCH, 3);
+    QuickBench {
+        fuzzy_step_ns,
+        attraction_step_ns,
+        avoidance_step_ns,
+        selection_ns_100,
+        selection_ns_100000,
+        scenes,
+        world_batch,
+    }
 }

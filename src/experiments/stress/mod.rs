@@ -12,9 +12,12 @@ use crate::paper::action_selection::SelectionRule;
 use crate::scenario::clutter::{ClutterSpec, CrowdedError, generate};
 use crate::scenario::map::Map;
 use crate::sim::certificate::Verdict;
-use crate::sim::episode::{EpisodeResult, Outcome, RunSettings, run_map};
+use crate::sim::episode::{EpisodeResult, Outcome, PlantKind, RunSettings, run_map};
+use crate::sim::plant::Regions;
+use crate::sim::world_batch::run_shared;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// One episode of a stress run: what the summary is computed from (and what `merge` reads).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -113,6 +116,9 @@ pub struct StressSpec {
     pub settings: RunSettings,
     /// Which share of the maps this process runs.
     pub shard: Shard,
+    /// Episodes that share one rapier world ([`crate::sim::world_batch`]); 1 runs each map
+    /// in its own world. The results are the same either way.
+    pub world_batch: usize,
 }
 
 impl StressSpec {
@@ -146,23 +152,71 @@ fn splitmix64(x: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// Episodes per rapier world by default (`--world-batch`): measured on 1000 sparse maps, the
+/// per-robot physics cost falls until about 16 robots share a world and flattens after.
+pub const DEFAULT_WORLD_BATCH: usize = 16;
+
 /// Runs `maps` with `rule`, in parallel on the current rayon pool, calling `tick` after each.
-/// The records come back in index order whatever the thread count.
+/// The records come back in index order whatever the thread count or world batch.
 pub fn run_batch(
     spec: &StressSpec,
     maps: &[(usize, Map)],
     rule: SelectionRule,
     tick: &(dyn Fn() + Sync),
 ) -> Vec<EpisodeRecord> {
+    run_batch_counted(spec, maps, rule, tick).0
+}
+
+/// [`run_batch`], with how many episodes the shared worlds handed back to run alone
+/// ([`crate::sim::world_batch`]; 0 with a world per episode).
+pub fn run_batch_counted(
+    spec: &StressSpec,
+    maps: &[(usize, Map)],
+    rule: SelectionRule,
+    tick: &(dyn Fn() + Sync),
+) -> (Vec<EpisodeRecord>, usize) {
     let mut settings = spec.settings.clone();
     settings.config.selection.rule = rule;
-    maps.par_iter()
-        .map(|(index, map)| {
-            let mut settings = settings.clone();
-            settings.noise_seed = spec.map_seed(*index);
-            let result = run_map(map, &settings, |_| {});
-            tick();
-            EpisodeRecord::new(*index, spec.map_seed(*index), &result, map, settings.config.robot.wheel_speed_max)
+    let top_speed = settings.config.robot.wheel_speed_max;
+    if spec.world_batch <= 1 || settings.plant != PlantKind::Rapier {
+        let records = maps
+            .par_iter()
+            .map(|(index, map)| {
+                let mut settings = settings.clone();
+                settings.noise_seed = spec.map_seed(*index);
+                let result = run_map(map, &settings, |_| {});
+                tick();
+                EpisodeRecord::new(*index, spec.map_seed(*index), &result, map, top_speed)
+            })
+            .collect();
+        return (records, 0);
+    }
+    // One shared world per worker; each pulls the next map from one queue, so that the
+    // workers finish together. Which world runs a map does not change its result.
+    let regions = Regions::for_maps(maps.iter().map(|(_, m)| (m.start.position(), &m.obstacles[..])), &settings.config);
+    let queue = AtomicUsize::new(0);
+    let workers = rayon::current_num_threads().clamp(1, maps.len().max(1));
+    let capacity = spec.world_batch.min(maps.len().div_ceil(workers)).max(1);
+    let alone = AtomicUsize::new(0);
+    let mut records: Vec<(usize, EpisodeRecord)> = (0..workers)
+        .into_par_iter()
+        .flat_map_iter(|_| {
+            let mut records = Vec::new();
+            let next = || {
+                let position = queue.fetch_add(1, Ordering::Relaxed);
+                maps.get(position).map(|(index, map)| (position, map, spec.map_seed(*index)))
+            };
+            let rerun =
+                run_shared(&settings.config, settings.controller, regions, capacity, next, |position, result| {
+                    let (index, map) = &maps[position];
+                    tick();
+                    records
+                        .push((position, EpisodeRecord::new(*index, spec.map_seed(*index), &result, map, top_speed)));
+                });
+            alone.fetch_add(rerun, Ordering::Relaxed);
+            records
         })
-        .collect()
+        .collect();
+    records.sort_by_key(|(position, _)| *position);
+    (records.into_iter().map(|(_, record)| record).collect(), alone.into_inner())
 }

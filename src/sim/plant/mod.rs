@@ -2,9 +2,11 @@
 
 pub mod kinematic;
 pub mod rapier;
+pub mod region;
 
 pub use kinematic::KinematicPlant;
-pub use rapier::RapierPlant;
+pub use rapier::{RapierPlant, RobotBody, empty_world};
+pub use region::Regions;
 
 use crate::math::{ParamError, Pose, Real, check_finite, check_positive, check_range};
 use crate::paper::robot::WheelSpeeds;

@@ -1,6 +1,7 @@
 //! The rapier2d plant (SPEC §6): a dynamic ball driven by a wheel model among fixed balls.
 
 use super::Plant;
+use super::region::Regions;
 use crate::config::Config;
 use crate::math::glam_boundary::{from_glam, to_glam};
 use crate::math::{Pose, Real, Vec2};
@@ -8,55 +9,78 @@ use crate::paper::robot::WheelSpeeds;
 use crate::scenario::Obstacle;
 use rapier2d_f64::prelude::*;
 
-/// The robot as a rapier dynamic body: each step the wheel model applies bounded impulses
-/// that drive the body-frame forward speed towards v = (VR + VL)/2 and the turn rate towards
+/// The robot as a rapier dynamic body in a world it may share with other robots, each in its
+/// own [`Regions`] region: each step the wheel model applies bounded impulses that drive the
+/// body-frame forward speed towards v = (VR + VL)/2 and the turn rate towards
 /// w = (VR − VL)/L (motor limits), and a bounded lateral impulse that cancels slip (grip).
-/// Contacts with the fixed obstacle balls are rapier's own.
-pub struct RapierPlant {
-    world: PhysicsWorld,
+/// Contacts with the fixed obstacle balls are rapier's own. Poses are in map coordinates.
+#[derive(Debug)]
+pub struct RobotBody {
     robot: RigidBodyHandle,
     robot_collider: ColliderHandle,
+    obstacles: Option<ColliderHandle>,
+    offset: Vec2,
     mass: Real,
     inertia: Real,
     wheel_base: Real,
     max_dv: Real,
     max_dw: Real,
     max_dlat: Real,
-    contact_tolerance: Real,
     velocity_resolution: Real,
-    actuated: bool,
 }
 
-impl RapierPlant {
-    /// A world without gravity holding the robot at `start` and `obstacles` as fixed balls.
-    pub fn new(config: &Config, start: Pose, obstacles: &[Obstacle]) -> Self {
+/// A world without gravity at the configured step and length unit, holding nothing.
+pub fn empty_world(config: &Config) -> PhysicsWorld {
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::ZERO;
+    world.integration_parameters.dt = config.plant.time_step;
+    world.integration_parameters.length_unit = config.plant.length_unit;
+    // NOTE: no incremental BVH optimisation in the broad phase. A world holds two leaves per
+    // map (the robot, its obstacles' compound), so a robot moving every step makes rapier
+    // treat each step as a bulk change and rebuild subtrees every step (6 % of a batched
+    // stress run); a tree of a few dozen leaves needs no optimising. It only finds pairs:
+    // the results are the same.
+    world.broad_phase = BroadPhaseBvh::with_optimization_strategy(BvhOptimizationStrategy::None);
+    world
+}
+
+impl RobotBody {
+    /// Inserts the robot at `start` and `obstacles` as fixed balls into `world`, shifted by
+    /// `offset` (from [`Regions::offset`]).
+    pub fn insert(
+        world: &mut PhysicsWorld,
+        config: &Config,
+        start: Pose,
+        obstacles: &[Obstacle],
+        offset: Vec2,
+    ) -> Self {
         let p = &config.plant;
-        let mut world = PhysicsWorld::new();
-        world.gravity = Vector::ZERO;
-        world.integration_parameters.dt = p.time_step;
-        world.integration_parameters.length_unit = p.length_unit;
-        for o in obstacles {
-            let collider =
-                ColliderBuilder::ball(o.radius).translation(to_glam(o.centre())).friction(0.0).restitution(0.0);
-            let _ = world.insert_collider(collider, None);
-        }
+        // NOTE: one compound collider holds the map's obstacles: the broad phase then keeps
+        // two leaves per map instead of one per obstacle, and its per-step refit, which walks
+        // every leaf of a shared world, costs what the robots cost.
+        let obstacles = (!obstacles.is_empty()).then(|| {
+            let balls = obstacles
+                .iter()
+                .map(|o| (rapier2d_f64::math::Pose::from_translation(to_glam(o.centre())), SharedShape::ball(o.radius)))
+                .collect();
+            let collider = ColliderBuilder::compound(balls).translation(to_glam(offset)).friction(0.0).restitution(0.0);
+            world.insert_collider(collider, None)
+        });
         let rr = config.robot.body_radius;
         let body = RigidBodyBuilder::dynamic()
-            .translation(to_glam(start.position()))
+            .translation(to_glam(start.position() + offset))
             .rotation(start.heading)
             .can_sleep(false)
             .ccd_enabled(p.ccd)
             .soft_ccd_prediction(p.soft_ccd_distance);
         let collider = ColliderBuilder::ball(rr).mass(p.mass).friction(0.0).restitution(0.0);
         let (robot, robot_collider) = world.insert(body, collider);
-        let contact_tolerance = world.integration_parameters.allowed_linear_error();
         Self {
-            contact_tolerance,
-            velocity_resolution: p.velocity_resolution,
-            actuated: false,
-            world,
             robot,
             robot_collider,
+            obstacles,
+            offset,
+            velocity_resolution: p.velocity_resolution,
             mass: p.mass,
             // NOTE: solid disc, I = ½·m·Rr².
             inertia: 0.5 * p.mass * rr * rr,
@@ -67,57 +91,45 @@ impl RapierPlant {
         }
     }
 
-    /// Whether the last step's wheel model changed the body's velocity (false when every
-    /// correction was below the motor resolution).
-    pub fn actuated_last_step(&self) -> bool {
-        self.actuated
+    /// Takes the robot and its obstacles out of `world`.
+    pub fn remove(self, world: &mut PhysicsWorld) {
+        if let Some(collider) = self.obstacles {
+            let _ = world.remove_collider(collider);
+        }
+        let _ = world.remove_body(self.robot);
     }
 
-    /// The body's linear velocity \[m/s\] and turn rate \[rad/s\].
-    pub fn velocity(&self) -> (Vec2, Real) {
-        let body = &self.world.bodies[self.robot];
-        (from_glam(body.linvel()), body.angvel())
-    }
-
-    /// rapier's contact tolerance (its allowed linear error) \[m\]: a contact the solver pushed
-    /// on within this gap counts as touching.
-    pub fn contact_tolerance(&self) -> Real {
-        self.contact_tolerance
-    }
-
-    /// The deepest penetration rapier's soft contacts let through \[m\]: its prediction distance
-    /// (0.2 mm at the default length unit). Measured worst over 400 random drives at the wheel
-    /// limit among random obstacles: 0.11 mm.
-    pub fn penetration_tolerance(&self) -> Real {
-        self.world.integration_parameters.prediction_distance()
-    }
-
-    /// The deepest contact distance of the robot's touching contacts in rapier's last step
-    /// (negative = penetration); `None` when there are none. A contact touches when it is at
-    /// or inside the surface, or when the solver pushed along it (impulse > 0) within rapier's
-    /// contact tolerance (its allowed linear error); speculative contacts farther away are
-    /// not collisions.
-    pub fn deepest_contact(&self) -> Option<Real> {
-        self.world
-            .contact_pairs_with(self.robot_collider)
-            .flat_map(|pair| pair.manifolds())
-            .flat_map(|m| m.points.iter())
-            .filter(|c| c.dist <= 0.0 || (c.data.impulse > 0.0 && c.dist <= self.contact_tolerance))
-            .map(|c| c.dist)
-            .reduce(Real::min)
-    }
-}
-
-impl Plant for RapierPlant {
-    fn pose(&self) -> Pose {
-        let body = &self.world.bodies[self.robot];
-        let t = from_glam(body.translation());
+    /// The pose in map coordinates.
+    pub fn pose(&self, world: &PhysicsWorld) -> Pose {
+        let body = &world.bodies[self.robot];
+        let t = from_glam(body.translation()) - self.offset;
         Pose::new(t.x, t.y, body.rotation().angle())
     }
 
-    fn step(&mut self, wheels: WheelSpeeds) {
+    /// The centre in world coordinates (the map's plus the offset).
+    pub fn world_position(&self, world: &PhysicsWorld) -> Vec2 {
+        from_glam(world.bodies[self.robot].translation())
+    }
+
+    /// The body's linear velocity \[m/s\] and turn rate \[rad/s\].
+    pub fn velocity(&self, world: &PhysicsWorld) -> (Vec2, Real) {
+        let body = &world.bodies[self.robot];
+        (from_glam(body.linvel()), body.angvel())
+    }
+
+    /// Sets the body's velocity (for replaying a recorded run without the wheel model).
+    pub fn set_velocity(&self, world: &mut PhysicsWorld, linvel: Vec2, angvel: Real) {
+        let body = &mut world.bodies[self.robot];
+        body.set_linvel(to_glam(linvel), true);
+        body.set_angvel(angvel, true);
+    }
+
+    /// The wheel model for the next step: applies the bounded impulses towards `wheels`;
+    /// whether it changed the body's velocity (false when every correction was below the
+    /// motor resolution).
+    pub fn actuate(&self, world: &mut PhysicsWorld, wheels: WheelSpeeds) -> bool {
         let (v_cmd, w_cmd) = wheels.to_unicycle(self.wheel_base);
-        let body = &self.world.bodies[self.robot];
+        let body = &world.bodies[self.robot];
         let heading = body.rotation().angle();
         let forward = Vec2::new(heading.cos(), heading.sin());
         let lateral = Vec2::new(-forward.y, forward.x);
@@ -129,12 +141,107 @@ impl Plant for RapierPlant {
         // finite resolution, this skips rapier's user-modification path (islands update and
         // broad-phase refit, about 1 µs a step) while the robot cruises unchanged.
         let resolution = self.velocity_resolution;
-        self.actuated = dv.abs() > resolution || dlat.abs() > resolution || (dw * self.wheel_base).abs() > resolution;
-        if self.actuated {
-            let body = &mut self.world.bodies[self.robot];
+        let actuated = dv.abs() > resolution || dlat.abs() > resolution || (dw * self.wheel_base).abs() > resolution;
+        if actuated {
+            let body = &mut world.bodies[self.robot];
             body.apply_impulse(to_glam((forward * dv + lateral * dlat) * self.mass), true);
             body.apply_torque_impulse(self.inertia * dw, true);
         }
+        actuated
+    }
+
+    /// What rapier's last step did at the robot's contacts.
+    pub fn contacts(&self, world: &PhysicsWorld) -> ContactState {
+        let tolerance = world.integration_parameters.allowed_linear_error();
+        let mut state = ContactState { deepest: None, pushed: false };
+        for manifold in world.contact_pairs_with(self.robot_collider).flat_map(|pair| pair.manifolds()) {
+            for c in &manifold.points {
+                state.pushed |= c.data.impulse != 0.0;
+                if c.dist <= 0.0 || (c.data.impulse > 0.0 && c.dist <= tolerance) {
+                    state.deepest = Some(state.deepest.map_or(c.dist, |d: Real| d.min(c.dist)));
+                }
+            }
+        }
+        state
+    }
+
+    /// See [`ContactState::deepest`].
+    pub fn deepest_contact(&self, world: &PhysicsWorld) -> Option<Real> {
+        self.contacts(world).deepest
+    }
+}
+
+/// The robot's contacts after a step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactState {
+    /// The deepest contact distance of the robot's touching contacts (negative =
+    /// penetration); `None` when there are none. A contact touches when it is at or inside
+    /// the surface, or when the solver pushed along it (impulse > 0) within rapier's contact
+    /// tolerance (its allowed linear error); speculative contacts farther away are not
+    /// collisions.
+    pub deepest: Option<Real>,
+    /// Whether rapier's solver pushed on the robot (a contact impulse ≠ 0). rapier lays out
+    /// the whole world's contact constraints together (coloured, in SIMD lanes), and a push
+    /// solved beside another robot's can differ from the lone solve by about 10⁻¹² m; without
+    /// a push no constraint changes the robot's velocity, wherever it was solved.
+    pub pushed: bool,
+}
+
+/// One robot alone in its own world, in the shared frame of [`Regions`] (so that its run is a
+/// batch's, bit for bit).
+pub struct RapierPlant {
+    world: PhysicsWorld,
+    body: RobotBody,
+    actuated: bool,
+}
+
+impl RapierPlant {
+    /// A world without gravity holding the robot at `start` and `obstacles` as fixed balls.
+    pub fn new(config: &Config, start: Pose, obstacles: &[Obstacle]) -> Self {
+        let mut world = empty_world(config);
+        let regions = Regions::for_maps([(start.position(), obstacles)], config);
+        let offset = regions.offset(0, start.position(), obstacles, config);
+        let body = RobotBody::insert(&mut world, config, start, obstacles, offset);
+        Self { world, body, actuated: false }
+    }
+
+    /// Whether the last step's wheel model changed the body's velocity (false when every
+    /// correction was below the motor resolution).
+    pub fn actuated_last_step(&self) -> bool {
+        self.actuated
+    }
+
+    /// The body's linear velocity \[m/s\] and turn rate \[rad/s\].
+    pub fn velocity(&self) -> (Vec2, Real) {
+        self.body.velocity(&self.world)
+    }
+
+    /// rapier's contact tolerance (its allowed linear error) \[m\]: a contact the solver pushed
+    /// on within this gap counts as touching.
+    pub fn contact_tolerance(&self) -> Real {
+        self.world.integration_parameters.allowed_linear_error()
+    }
+
+    /// The deepest penetration rapier's soft contacts let through \[m\]: its prediction distance
+    /// (0.2 mm at the default length unit). Measured worst over 400 random drives at the wheel
+    /// limit among random obstacles: 0.11 mm.
+    pub fn penetration_tolerance(&self) -> Real {
+        self.world.integration_parameters.prediction_distance()
+    }
+
+    /// See [`RobotBody::deepest_contact`].
+    pub fn deepest_contact(&self) -> Option<Real> {
+        self.body.deepest_contact(&self.world)
+    }
+}
+
+impl Plant for RapierPlant {
+    fn pose(&self) -> Pose {
+        self.body.pose(&self.world)
+    }
+
+    fn step(&mut self, wheels: WheelSpeeds) {
+        self.actuated = self.body.actuate(&mut self.world, wheels);
         self.world.step();
     }
 

@@ -1,0 +1,155 @@
+"""Times ir-sim's step next to hybridnav's closed-loop step on the same scenes, in one run.
+
+Each scene is a generated dense map (a Khepera-sized differential robot among 30 circles).
+ir-sim builds the same scene (robot disc, circles, 10 ms step, collision checks on) headless
+and is stepped with the commands hybridnav's controller sent in that scene, (v, w) from
+`hybridnav run MAP --trace`. hybridnav runs the same maps closed loop on one core
+(`hybridnav stress MAPS --jobs 1`), a world per episode (K = 1) and K per world. Prints one
+JSON object: ir-sim's step, hybridnav's closed-loop step (wall time per step) and the ratios.
+"""
+
+import argparse
+import contextlib
+import csv
+import json
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+# ir-sim prints its plotting-backend fallbacks on stdout; keep stdout for the JSON.
+with contextlib.redirect_stdout(sys.stderr):
+    import irsim
+
+NUMBER = r"(-?[0-9.eE+-]+)"
+
+
+def parse_map(text):
+    """start (x, y, heading), target (x, y), obstacles [(x, y, r)] of a hybridnav RON map."""
+    start = re.search(r"start:\s*\(\s*x:\s*" + NUMBER + r",\s*y:\s*" + NUMBER + r",\s*heading:\s*" + NUMBER, text)
+    target = re.search(r"target:\s*\(\s*x:\s*" + NUMBER + r",\s*y:\s*" + NUMBER, text)
+    body = text[text.index("obstacles:"):]
+    obstacles = re.findall(r"\(\s*x:\s*" + NUMBER + r",\s*y:\s*" + NUMBER + r",\s*radius:\s*" + NUMBER, body)
+    return (
+        tuple(float(v) for v in start.groups()),
+        tuple(float(v) for v in target.groups()),
+        [tuple(float(v) for v in o) for o in obstacles],
+    )
+
+
+def world_yaml(start, target, obstacles, robot_radius, dt):
+    xs = [o[0] for o in obstacles] + [start[0], target[0]]
+    ys = [o[1] for o in obstacles] + [start[1], target[1]]
+    lo, hi = min(min(xs), min(ys)) - 0.5, max(max(xs), max(ys)) + 0.5
+    lines = [
+        "world:",
+        f"  height: {hi - lo}",
+        f"  width: {hi - lo}",
+        f"  step_time: {dt}",
+        f"  sample_time: {dt}",
+        f"  offset: [{lo}, {lo}]",
+        "  collision_mode: 'stop'",
+        "  control_mode: 'auto'",
+        "robot:",
+        "  - kinematics: {name: 'diff'}",
+        f"    shape: {{name: 'circle', radius: {robot_radius}}}",
+        f"    state: [{start[0]}, {start[1]}, {start[2]}]",
+        f"    goal: [{target[0]}, {target[1]}, 0]",
+        "    vel_max: [1.0, 40.0]",
+        "    vel_min: [-1.0, -40.0]",
+        "obstacle:",
+        f"  - number: {len(obstacles)}",
+        "    distribution: {name: 'manual'}",
+        "    state: [" + ", ".join(f"[{x}, {y}, 0]" for x, y, _ in obstacles) + "]",
+        "    shape: [" + ", ".join(f"{{name: 'circle', radius: {r}}}" for _, _, r in obstacles) + "]",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def commands(trace, wheel_base):
+    with open(trace) as f:
+        rows = list(csv.DictReader(f))
+    return [((float(r["vr_mps"]) + float(r["vl_mps"])) / 2, (float(r["vr_mps"]) - float(r["vl_mps"])) / wheel_base) for r in rows]
+
+
+def irsim_step_us(yaml_path, cmds):
+    with contextlib.redirect_stdout(sys.stderr):
+        env = irsim.make(str(yaml_path), display=False, log_level="ERROR")
+    actions = [np.array([[v], [w]]) for v, w in cmds]
+    began = time.perf_counter()
+    for a in actions:
+        env.step(a)
+    elapsed = time.perf_counter() - began
+    with contextlib.redirect_stdout(sys.stderr):
+        env.end(0)
+    return 1e6 * elapsed / len(actions)
+
+
+def hybridnav_step_us(exe, maps_dir, world_batch, repeats):
+    """Median over `repeats` of a one-core `stress` over the maps: wall time per step."""
+    times = []
+    for _ in range(repeats):
+        out = subprocess.run(
+            [exe, "stress", str(maps_dir), "--jobs", "1", "--world-batch", str(world_batch), "--json"],
+            capture_output=True, text=True,
+        )
+        report = json.loads(out.stdout)
+        steps = sum(e["steps"] for e in report["episodes"])
+        times.append(1e6 * report["wall_time_s"] / steps)
+    return statistics.median(times)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--hybridnav", required=True)
+    p.add_argument("--seeds", type=int, default=48)
+    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--world-batch", type=int, default=16)
+    p.add_argument("--robot-radius", type=float, default=0.035)
+    p.add_argument("--wheel-base", type=float, default=0.053)
+    args = p.parse_args()
+    exe = args.hybridnav
+    scenes = []
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        maps_dir = tmp / "maps"
+        maps_dir.mkdir()
+        irsim_total, steps_total = 0.0, 0
+        for seed in range(1, args.seeds + 1):
+            map_path, trace = maps_dir / f"map-{seed:03}.ron", tmp / f"trace-{seed}.csv"
+            gen = [exe, "gen", "--seed", str(seed), "--density", "dense", "--obstacles", "30"]
+            text = subprocess.run(gen, capture_output=True, text=True, check=True).stdout
+            map_path.write_text(text)
+            subprocess.run([exe, "run", str(map_path), "--trace", str(trace)], capture_output=True, check=False)
+            start, target, obstacles = parse_map(text)
+            cmds = commands(trace, args.wheel_base)
+            yaml_path = tmp / f"world-{seed}.yaml"
+            yaml_path.write_text(world_yaml(start, target, obstacles, args.robot_radius, 0.01))
+            theirs = statistics.median(irsim_step_us(yaml_path, cmds) for _ in range(args.repeats))
+            irsim_total += theirs * len(cmds)
+            steps_total += len(cmds)
+            scenes.append({"seed": seed, "obstacles": len(obstacles), "steps": len(cmds), "irsim_step_us": theirs})
+        alone = hybridnav_step_us(exe, maps_dir, 1, args.repeats)
+        shared = hybridnav_step_us(exe, maps_dir, args.world_batch, args.repeats)
+    irsim_step = irsim_total / steps_total
+    result = {
+        "irsim_version": getattr(irsim, "__version__", ""),
+        "scenes": scenes,
+        "steps": steps_total,
+        "irsim_step_us": irsim_step,
+        "hybridnav_step_us_k1": alone,
+        f"hybridnav_step_us_k{args.world_batch}": shared,
+        "ratio_k1": irsim_step / alone,
+        f"ratio_k{args.world_batch}": irsim_step / shared,
+    }
+    json.dump(result, sys.stdout, indent=1)
+    print()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,275 @@
+//! One episode's closed loop (Figure 2) as a state machine, so that a driver owns the physics:
+//! [`ClosedLoop::command`] gives the wheel command of the next step (or ends the run), the
+//! driver steps its plant, and [`ClosedLoop::advance`] certifies and measures the step. A lone
+//! plant ([`super::episode::run_map`]) and a shared world ([`super::world_batch`]) drive the
+//! same code, so their runs are the same.
+
+use crate::config::Config;
+use crate::controller::{ControlOutput, Controller, Mode, ObstacleSet};
+use crate::guidance::{GuidanceMode, Guide, NoPlan};
+use crate::math::{Pose, Real, Vec2};
+use crate::paper::robot::WheelSpeeds;
+use crate::scenario::map::Map;
+use crate::sim::certificate::{Certificate, Verdict};
+use crate::sim::disturbance::Disturbance;
+use crate::sim::episode::{EpisodeResult, Outcome, PlanStatus, StepRecord};
+use std::ops::DerefMut;
+use std::time::Instant;
+
+/// One controller call in this many is timed for [`EpisodeResult::controller_step_ns`].
+pub const TIMING_SAMPLE: usize = 8;
+
+/// The state of one run between steps.
+pub struct ClosedLoop<'a, C> {
+    map: &'a Map,
+    config: &'a Config,
+    controller: C,
+    target: Vec2,
+    obstacles: ObstacleSet,
+    certificate: Certificate,
+    guide: Option<Guide>,
+    plan: PlanStatus,
+    /// A plan that failed (no path, or the budget spent) leaves no guide; its time still counts.
+    failed_plan_ms: Real,
+    planned_length: Real,
+    disturbance: Disturbance,
+    dt: Real,
+    period: usize,
+    max_steps: usize,
+    stuck_steps: usize,
+    pose: Pose,
+    /// Progress is the distance to go: along the path under guidance, else straight.
+    best: Real,
+    best_at_checkpoint: Real,
+    path_length: Real,
+    activations: usize,
+    switches: usize,
+    last: Option<ControlOutput>,
+    pending: Option<ControlOutput>,
+    max_accel: Real,
+    max_tracking: Real,
+    tracking_sum: Real,
+    tracking_steps: usize,
+    controller_ns: u128,
+    controller_calls: usize,
+    timed_calls: usize,
+    steps: usize,
+    outcome: Option<Outcome>,
+}
+
+impl<'a, C> ClosedLoop<'a, C>
+where
+    C: DerefMut,
+    C::Target: Controller,
+{
+    /// A run of `map` under `config` from the plant's first pose `pose`, with a plant step of
+    /// `dt` and disturbance noise from `noise_seed`; plans first under guidance.
+    pub fn new(map: &'a Map, config: &'a Config, noise_seed: u64, controller: C, dt: Real, pose: Pose) -> Self {
+        let c = config;
+        let target = map.target.to_vec();
+        let obstacles = ObstacleSet::for_map(map, c);
+        let certificate =
+            Certificate::new(&map.obstacles, c.robot.body_radius, c.selection.safety_margin, map.start.position());
+        let mut failed_plan_ms = 0.0;
+        let (guide, plan) = match c.guidance.mode {
+            GuidanceMode::None => (None, PlanStatus::Off),
+            GuidanceMode::Roadmap => match Guide::new(map, &obstacles, c) {
+                Ok(guide) => (Some(guide), PlanStatus::Planned),
+                Err((why, spent)) => {
+                    failed_plan_ms = spent.as_secs_f64() * 1e3;
+                    (None, if why == NoPlan::Unreachable { PlanStatus::Unreachable } else { PlanStatus::Undecided })
+                }
+            },
+        };
+        let planned_length = guide.as_ref().map_or(0.0, |g| g.plan().length);
+        let best = guide.as_ref().map_or((pose.position() - target).norm(), Guide::remaining);
+        Self {
+            map,
+            config,
+            controller,
+            target,
+            obstacles,
+            certificate,
+            guide,
+            plan,
+            failed_plan_ms,
+            planned_length,
+            disturbance: Disturbance::new(&c.disturbance, noise_seed),
+            dt,
+            period: c.disturbance.control_period.map_or(1, |p| ((p / dt).round() as usize).max(1)),
+            max_steps: (c.episode.time_limit / dt).ceil() as usize,
+            stuck_steps: ((c.episode.stuck_window / dt).round() as usize).max(1),
+            pose,
+            best,
+            best_at_checkpoint: best,
+            path_length: 0.0,
+            activations: 0,
+            switches: 0,
+            last: None,
+            pending: None,
+            max_accel: 0.0,
+            max_tracking: 0.0,
+            tracking_sum: 0.0,
+            tracking_steps: 0,
+            controller_ns: 0,
+            controller_calls: 0,
+            timed_calls: 0,
+            steps: 0,
+            outcome: None,
+        }
+    }
+
+    /// The pose the last step ended at (the plant's, in map coordinates).
+    pub fn pose(&self) -> Pose {
+        self.pose
+    }
+
+    /// The map being run.
+    pub fn map(&self) -> &'a Map {
+        self.map
+    }
+
+    /// How the run ended, once [`ClosedLoop::command`] has returned `None`.
+    pub fn outcome(&self) -> Option<Outcome> {
+        self.outcome
+    }
+
+    /// The wheel command to send the plant for the next step, or `None` when the run has
+    /// ended (see [`ClosedLoop::outcome`]). Each command is followed by one
+    /// [`ClosedLoop::advance`] once the plant has stepped.
+    pub fn command(&mut self) -> Option<WheelSpeeds> {
+        debug_assert!(self.pending.is_none(), "a command is followed by `advance` before the next");
+        if self.outcome.is_some() {
+            return None;
+        }
+        let c = self.config;
+        let steps = self.steps;
+        let distance = (self.pose.position() - self.target).norm();
+        self.best = self.best.min(self.guide.as_ref().map_or(distance, Guide::remaining));
+        // The certificate first: a step that touched an obstacle on its way to the goal ends
+        // the run as a collision, never as `reached`.
+        let ended = if self.plan == PlanStatus::Unreachable {
+            Some(Outcome::Unreachable)
+        } else if self.certificate.report().verdict == Verdict::Collision && c.episode.stop_on_collision {
+            Some(Outcome::Collision)
+        } else if distance <= c.episode.goal_tolerance {
+            Some(Outcome::Reached)
+        } else if steps >= self.max_steps {
+            Some(Outcome::Timeout)
+        } else if steps > 0 && steps.is_multiple_of(self.stuck_steps) {
+            let stuck = self.best_at_checkpoint - self.best < c.episode.stuck_progress;
+            self.best_at_checkpoint = self.best;
+            stuck.then_some(Outcome::Stuck)
+        } else {
+            None
+        };
+        if ended.is_some() {
+            self.outcome = ended;
+            return None;
+        }
+        let dt = self.dt;
+        let period = self.period;
+        let control = match self.last {
+            Some(held) if !steps.is_multiple_of(period) => held,
+            _ => {
+                let seen = self.disturbance.measure(self.pose);
+                let aim = match self.guide.as_mut() {
+                    None => self.target,
+                    Some(g) => {
+                        let (replans, before) = (g.replans(), g.remaining());
+                        let aim = g.aim(seen, dt * period as Real);
+                        if g.replans() != replans {
+                            // A new path measures what is left afresh: shift the progress
+                            // count by the jump, keeping the progress made in this window.
+                            let shift = g.remaining() - before;
+                            self.best += shift;
+                            self.best_at_checkpoint += shift;
+                        }
+                        aim
+                    }
+                };
+                // Every TIMING_SAMPLE-th call is timed: reading the clock twice a step cost
+                // 3 % of a batched stress run.
+                let started = self.controller_calls.is_multiple_of(TIMING_SAMPLE).then(Instant::now);
+                let control = self.controller.step(seen, aim, &self.obstacles, dt * period as Real);
+                if let Some(started) = started {
+                    self.controller_ns += started.elapsed().as_nanos();
+                    self.timed_calls += 1;
+                }
+                self.controller_calls += 1;
+                control
+            }
+        };
+        if let Some(prev) = self.last {
+            if prev.mode != control.mode {
+                self.switches += 1;
+            }
+            let accel =
+                (control.wheels.right - prev.wheels.right).abs().max((control.wheels.left - prev.wheels.left).abs())
+                    / dt;
+            self.max_accel = self.max_accel.max(accel);
+        }
+        if control.mode == Mode::Avoidance && self.last.is_none_or(|p| p.obstacle != control.obstacle) {
+            self.activations += 1;
+        }
+        if let Some(e) = control.tracking {
+            self.max_tracking = self.max_tracking.max(e.distance());
+            self.tracking_sum += e.distance();
+            self.tracking_steps += 1;
+        }
+        self.pending = Some(control);
+        Some(self.disturbance.actuate(control.wheels, dt))
+    }
+
+    /// Certifies and measures the step the plant just made to `next`; `bend` bounds how far
+    /// its path left the straight segment, `in_contact` is the plant's own contact report.
+    /// Returns the step's record for an observer.
+    pub fn advance(&mut self, next: Pose, bend: Real, in_contact: bool) -> StepRecord {
+        let control = self.pending.take().expect("advance follows a command");
+        self.steps += 1;
+        let time = self.steps as Real * self.dt;
+        self.path_length += (next.position() - self.pose.position()).norm();
+        let clearance = self.certificate.observe_bent(time, next.position(), bend);
+        if in_contact {
+            self.certificate.note_plant_contact(time, next.position());
+        }
+        let record = StepRecord { time: time - self.dt, pose: self.pose, control, clearance };
+        self.last = Some(control);
+        self.pose = next;
+        record
+    }
+
+    /// The run's metrics; `wall_ms` is the wall-clock time the driver spent on it.
+    pub fn finish(self, wall_ms: Real) -> EpisodeResult {
+        let steps = self.steps;
+        let outcome = self.outcome.expect("finish follows the end of the run");
+        EpisodeResult {
+            outcome,
+            sim_time_s: steps as Real * self.dt,
+            steps,
+            path_length_m: self.path_length,
+            final_distance_m: (self.pose.position() - self.target).norm(),
+            final_pose: self.pose,
+            avoidance_activations: self.activations,
+            mode_switches: self.switches,
+            max_wheel_accel: self.max_accel,
+            max_tracking_error_m: self.max_tracking,
+            mean_tracking_error_m: if self.tracking_steps > 0 {
+                self.tracking_sum / self.tracking_steps as Real
+            } else {
+                0.0
+            },
+            controller_step_ns: if self.timed_calls > 0 {
+                self.controller_ns as Real / self.timed_calls as Real
+            } else {
+                0.0
+            },
+            planning_ms: self.guide.as_ref().map_or(self.failed_plan_ms, |g| g.planning_time().as_secs_f64() * 1e3),
+            planned_length_m: self.planned_length,
+            replans: self.guide.as_ref().map_or(0, Guide::replans),
+            plan: self.plan,
+            wall_ms,
+            certificate: *self.certificate.report(),
+        }
+    }
+}

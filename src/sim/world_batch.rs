@@ -1,0 +1,158 @@
+//! Many episodes in one rapier world (`--world-batch K`): with one robot per world most of a
+//! rapier step is the pipeline's fixed cost, so K robots, each among its own map's obstacles
+//! in its own [`Regions`] region, share one step. An episode that ends leaves the world and
+//! the next map takes its region, so long and short episodes mix without waiting.
+//!
+//! Each robot has its own controller, certificate and disturbance stream, and every
+//! episode's result equals the lone run of its map ([`super::episode::run_map`]) bit for
+//! bit, whatever K, the thread count, or which maps share the world (tested on hundreds of
+//! maps, contacts included):
+//! - positions: a region's offset does not change the bits ([`Regions`]);
+//! - contacts: rapier lays out the whole world's contact constraints together (coloured, in
+//!   SIMD lanes), so a step in which the solver pushes on a robot can come out differently
+//!   beside other robots than alone (measured: about 10⁻¹² m of path, on 8 of 48 dense maps
+//!   under the paper's preset, where robots hit obstacles). Such an episode (pushed, or
+//!   touching: [`ContactState`]) leaves the world at that step and runs again alone; under
+//!   the default preset robots keep off obstacles and that is rare. So does a robot that
+//!   leaves its region.
+//!
+//! Wall-clock fields share each world step (less the time spent setting up new maps, which
+//! goes to each new map) equally among the episodes stepped.
+
+use crate::config::Config;
+use crate::controller::{Controller, ControllerKind};
+use crate::scenario::map::Map;
+use crate::sim::closed_loop::ClosedLoop;
+use crate::sim::episode::{EpisodeResult, RunSettings, run_map};
+#[cfg(doc)]
+use crate::sim::plant::rapier::ContactState;
+use crate::sim::plant::{Regions, RobotBody, empty_world};
+use rapier2d_f64::prelude::PhysicsWorld;
+use std::time::Instant;
+
+/// One episode in the world: its body, its loop, its share of the wall clock.
+struct Slot<'a> {
+    index: usize,
+    noise_seed: u64,
+    body: RobotBody,
+    run: ClosedLoop<'a, Box<dyn Controller + Send>>,
+    wall_ns: f64,
+    /// Joined during the current world step: not charged for it.
+    fresh: bool,
+}
+
+/// Runs maps in one world of up to `capacity` robots until `next` has none left. `next`
+/// hands out (index, map, noise seed); `done` receives each result with its index, in the
+/// order the episodes end. `regions` must hold every map `next` hands out. Returns how many
+/// episodes were run again alone (see the module doc).
+#[must_use = "the count of episodes run again alone"]
+pub fn run_shared<'a>(
+    config: &'a Config,
+    controller: ControllerKind,
+    regions: Regions,
+    capacity: usize,
+    mut next: impl FnMut() -> Option<(usize, &'a Map, u64)>,
+    mut done: impl FnMut(usize, EpisodeResult),
+) -> usize {
+    // NOTE: a robot at least this far inside its region cannot touch another region's
+    // obstacles, which keep half a metre from their region's edge.
+    const REGION_MARGIN: f64 = 0.25;
+    let capacity = capacity.clamp(1, regions.capacity());
+    let mut world = empty_world(config);
+    let dt = config.plant.time_step;
+    let mut slots: Vec<Option<Slot<'a>>> = (0..capacity).map(|_| None).collect();
+    let mut fill = |world: &mut PhysicsWorld,
+                    region: usize,
+                    slot: &mut Option<Slot<'a>>,
+                    done: &mut dyn FnMut(usize, EpisodeResult)| {
+        // Maps that end before their first step (unreachable, already there) end here.
+        while let Some((index, map, noise_seed)) = next() {
+            let began = Instant::now();
+            let offset = regions.offset(region, map.start.position(), &map.obstacles, config);
+            let body = RobotBody::insert(world, config, map.start, &map.obstacles, offset);
+            let pose = body.pose(world);
+            let mut run = ClosedLoop::new(map, config, noise_seed, controller.build(config), dt, pose);
+            if let Some(wheels) = run.command() {
+                let _ = body.actuate(world, wheels);
+                *slot = Some(Slot {
+                    index,
+                    noise_seed,
+                    body,
+                    run,
+                    wall_ns: began.elapsed().as_nanos() as f64,
+                    fresh: true,
+                });
+                return;
+            }
+            body.remove(world);
+            done(index, run.finish(began.elapsed().as_secs_f64() * 1e3));
+        }
+        *slot = None;
+    };
+    for (region, slot) in slots.iter_mut().enumerate() {
+        fill(&mut world, region, slot, &mut done);
+    }
+    let mut alone = Vec::new();
+    loop {
+        let active = slots.iter().filter(|s| s.is_some()).count();
+        if active == 0 {
+            break;
+        }
+        let began = Instant::now();
+        let mut refill_ns = 0.0;
+        world.step();
+        for (region, entry) in slots.iter_mut().enumerate() {
+            let Some(slot) = entry.as_mut() else { continue };
+            let next_pose = slot.body.pose(&world);
+            let contacts = slot.body.contacts(&world);
+            let inside = regions.holds(region, slot.body.world_position(&world), REGION_MARGIN);
+            let ended = if contacts.pushed || contacts.deepest.is_some() || !inside {
+                // A contact solved beside other robots' may differ from the lone solve, and a
+                // robot out of its region is out of the frame's promise: run it alone.
+                if let Some(tainted) = entry.take() {
+                    tainted.body.remove(&mut world);
+                    alone.push((tainted.index, tainted.run.map(), tainted.noise_seed));
+                }
+                true
+            } else {
+                // rapier moves a body straight within a step: no bend.
+                let _ = slot.run.advance(next_pose, 0.0, false);
+                match slot.run.command() {
+                    Some(wheels) => {
+                        let _ = slot.body.actuate(&mut world, wheels);
+                        false
+                    }
+                    None => {
+                        if let Some(ended) = entry.take() {
+                            ended.body.remove(&mut world);
+                            let spent = began.elapsed().as_nanos() as f64 - refill_ns;
+                            let wall_ms = (ended.wall_ns + spent / active as f64) * 1e-6;
+                            done(ended.index, ended.run.finish(wall_ms));
+                        }
+                        true
+                    }
+                }
+            };
+            if ended {
+                let refill = Instant::now();
+                fill(&mut world, region, entry, &mut done);
+                refill_ns += refill.elapsed().as_nanos() as f64;
+            }
+        }
+        let share = (began.elapsed().as_nanos() as f64 - refill_ns) / active as f64;
+        for slot in slots.iter_mut().flatten() {
+            if slot.fresh {
+                slot.fresh = false;
+            } else {
+                slot.wall_ns += share;
+            }
+        }
+    }
+    let rerun = alone.len();
+    for (index, map, noise_seed) in alone {
+        let mut settings = RunSettings::new(config.clone(), None, controller);
+        settings.noise_seed = noise_seed;
+        done(index, run_map(map, &settings, |_| {}));
+    }
+    rerun
+}
