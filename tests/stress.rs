@@ -61,9 +61,13 @@ fn summary_is_identical_for_one_and_two_jobs() {
 #[test]
 fn world_batch_does_not_change_the_summary() {
     let run = |k: &str| report(&hybridnav(&[BATCH, &["--jobs", "2", "--world-batch", k]].concat(), &[]));
-    let one = run("1");
-    assert_eq!(one.deterministic_view(), run("16").deterministic_view());
+    let (one, sixteen) = (run("1"), run("16"));
+    assert_eq!(one.deterministic_view(), sixteen.deterministic_view());
     assert_eq!(one.deterministic_view(), run("5").deterministic_view());
+    // The report says how the batch ran: robots that hit obstacles ran alone.
+    assert_eq!((sixteen.world_batch, sixteen.ran_alone), (16, 0));
+    let paper = report(&hybridnav(&[BATCH, &["--jobs", "2", "--preset", "paper"]].concat(), &[]));
+    assert!(paper.ran_alone > 0 && paper.summary.collisions > 0);
     let bad = hybridnav(&[BATCH, &["--world-batch", "0"]].concat(), &[]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(bad.stdout.is_empty());

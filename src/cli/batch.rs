@@ -6,7 +6,9 @@ use clap::{Args, ValueEnum};
 use hybridnav::controller::Tracker;
 use hybridnav::experiments::stress::shrink::write_failure;
 use hybridnav::experiments::stress::summary::{BatchSettings, UnloadedMap};
-use hybridnav::experiments::stress::{DEFAULT_WORLD_BATCH, Shard, StressReport, StressSpec, run_batch};
+use hybridnav::experiments::stress::{
+    DEFAULT_WORLD_BATCH, Shard, StressReport, StressSpec, run_batch, run_batch_counted,
+};
 use hybridnav::experiments::sweep::{SweepParam, run_sweep};
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
@@ -336,10 +338,11 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
     );
     let tick = || bar.inc(1);
     let started = Instant::now();
-    let (mut episodes, mut compare_episodes) = pool.install(|| {
-        let main = run_batch(&spec, maps, rule, &tick);
-        let other = if args.compare { run_batch(&spec, maps, SelectionRule::Standard, &tick) } else { Vec::new() };
-        (main, other)
+    let (mut episodes, mut compare_episodes, ran_alone) = pool.install(|| {
+        let (main, alone) = run_batch_counted(&spec, maps, rule, &tick);
+        let (other, other_alone) =
+            if args.compare { run_batch_counted(&spec, maps, SelectionRule::Standard, &tick) } else { (Vec::new(), 0) };
+        (main, other, alone + other_alone)
     });
     batch_maps.label(&mut episodes);
     batch_maps.label(&mut compare_episodes);
@@ -358,6 +361,7 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         map_set: fingerprint,
     };
     let mut report = StressReport::new(batch, (shard != Shard::ALL).then_some(shard), episodes, compare_episodes, wall);
+    (report.world_batch, report.ran_alone) = (spec.world_batch, ran_alone);
     report.unloaded = batch_maps.unloaded.clone();
     let mut split_failures = Vec::new();
     if args.controllers.len() > 1 {

@@ -286,6 +286,13 @@ pub struct StressReport {
     pub episodes_per_s: f64,
     /// Wall time \[s\] (summed over shards when merged; not deterministic).
     pub wall_time_s: f64,
+    /// Episodes per rapier world (`--world-batch`; how the batch ran, not what it found).
+    #[serde(default)]
+    pub world_batch: usize,
+    /// Episodes the shared worlds handed back to run alone (summed over shards; depends on
+    /// `--world-batch`, so not part of determinism).
+    #[serde(default)]
+    pub ran_alone: usize,
     /// Every episode, in index order.
     pub episodes: Vec<EpisodeRecord>,
     /// With `--compare`, the standard rule's episodes.
@@ -364,6 +371,8 @@ impl StressReport {
             comparison,
             episodes_per_s: if wall_time_s > 0.0 { runs as f64 / wall_time_s } else { 0.0 },
             wall_time_s,
+            world_batch: 1,
+            ran_alone: 0,
             episodes,
             compare_episodes,
             unloaded: Vec::new(),
@@ -392,11 +401,14 @@ impl StressReport {
         let mut compare_episodes = Vec::new();
         let mut unloaded = Vec::new();
         let mut wall = 0.0;
+        let (mut world_batch, mut ran_alone) = (1, 0);
         for (k, r) in reports.into_iter().enumerate() {
             if r.batch != first {
                 return Err(MergeError::Mismatch(k));
             }
             wall += r.wall_time_s;
+            world_batch = world_batch.max(r.world_batch);
+            ran_alone += r.ran_alone;
             episodes.extend(r.episodes);
             compare_episodes.extend(r.compare_episodes);
             unloaded.extend(r.unloaded);
@@ -414,6 +426,7 @@ impl StressReport {
         }
         let mut merged = Self::new(first, None, episodes, compare_episodes, wall);
         merged.unloaded = unloaded;
+        (merged.world_batch, merged.ran_alone) = (world_batch, ran_alone);
         Ok(merged)
     }
 
@@ -423,6 +436,7 @@ impl StressReport {
         let mut r = self.clone();
         r.episodes_per_s = 0.0;
         r.wall_time_s = 0.0;
+        (r.world_batch, r.ran_alone) = (0, 0);
         r.summary.controller_step_ns = Distribution::default();
         if let Some(p) = r.summary.planning.as_mut() {
             p.per_episode_ms = Distribution::default();
@@ -444,7 +458,7 @@ impl StressReport {
             format!("median {:.p$} {unit}, p95 {:.p$}, max {:.p$}", x.median * k, x.p95 * k, x.max * k, p = prec)
         };
         let mut text = format!(
-            "{} {} maps{}, {} / {} / {}{}{}\n  reached {} ({:.1} %), collisions {}, margin runs {}, timeouts {}, stuck {}\n  path length: {}\n  sim time:    {}\n  min clearance: min {:.4} m, median {:.4}, p95 {:.4}\n  controller step: {}\n  {:.1} episodes/s ({:.2} s wall)",
+            "{} {} maps{}, {} / {} / {}{}{}\n  reached {} ({:.1} %), collisions {}, margin runs {}, timeouts {}, stuck {}\n  path length: {}\n  sim time:    {}\n  min clearance: min {:.4} m, median {:.4}, p95 {:.4}\n  controller step: {}\n  {:.1} episodes/s ({:.2} s wall, {} per rapier world, {} ran alone)",
             s.maps,
             b.density,
             if b.map_set.is_some() { String::new() } else { format!(", {} obstacles", b.obstacles) },
@@ -467,6 +481,8 @@ impl StressReport {
             d(&s.controller_step_ns, "ns", 1.0, 0),
             self.episodes_per_s,
             self.wall_time_s,
+            self.world_batch,
+            self.ran_alone,
         );
         if let Some(c) = &self.controllers {
             text.push_str(&c.to_text());
