@@ -309,3 +309,36 @@ fn a_spent_planning_budget_leaves_the_run_reactive() {
     assert_eq!(out.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&out.stdout).contains("undecided"));
 }
+
+/// A replan that finds no path (the robot shut in a ring of overlapping discs, off the path)
+/// is not retried on every step the robot stays off the path, only after `replan_after`.
+#[test]
+fn a_failed_replan_waits_for_replan_after() {
+    let config = guided();
+    let ring: Vec<Obstacle> = (0..16)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 16.0;
+            Obstacle::new(0.5 + 0.15 * a.cos(), 0.7 + 0.15 * a.sin(), 0.03)
+        })
+        .collect();
+    let map = Map {
+        name: None,
+        start: Pose::new(0.0, 0.0, 0.0),
+        target: Point { x: 1.0, y: 0.0 },
+        obstacles: ring,
+        barn: None,
+    };
+    let set = hybridnav::controller::ObstacleSet::for_map(&map, &config);
+    let mut guide = hybridnav::guidance::Guide::new(&map, &set, &config).expect("the straight line is free");
+    let inside = Pose::new(0.5, 0.7, 0.0);
+    let (dt, wait) = (0.01, config.guidance.replan_after);
+    let steps = (0.9 * wait / dt) as usize;
+    for _ in 0..steps {
+        let _ = guide.aim(inside, dt);
+    }
+    assert_eq!(guide.replans(), 1, "retried before replan_after");
+    for _ in 0..steps {
+        let _ = guide.aim(inside, dt);
+    }
+    assert_eq!(guide.replans(), 2, "retried once replan_after passed");
+}

@@ -9,8 +9,8 @@ use crate::math::{Real, Vec2};
 use crate::paper::action_selection::{Annoyance, SelectionRule, annoyance, nearest_annoying};
 use crate::scenario::{Map, Obstacle};
 
-/// See the module doc. Queries allocate nothing and cost what the robot's neighbourhood
-/// holds, not what the map holds.
+/// See the module doc. Queries allocate nothing; above `SCAN_LIMIT` obstacles they cost
+/// what the robot's neighbourhood holds, not what the map holds.
 #[derive(Debug, Clone)]
 pub struct ObstacleSet {
     obstacles: Vec<Obstacle>,

@@ -146,6 +146,8 @@ pub struct Guide {
     along: Real,
     best_along: Real,
     stalled_for: Real,
+    /// The last replan found no path: wait for `replan_after`, not the next step off it.
+    failed_here: bool,
     replans: u32,
     planning: Duration,
 }
@@ -175,7 +177,7 @@ impl Guide {
             .map(|(o, c)| (c - config.episode.goal_tolerance).max(o.radius))
             .collect();
         let discs = fitted(&discs, &near_goal, target).unwrap_or(discs);
-        let graph = TangentGraph::new(discs.clone());
+        let graph = TangentGraph::new(discs);
         let plan = match plan_from(&graph, &contact, start, target, params.budget) {
             Ok(plan) => plan,
             Err(why) => return Err((why, started.elapsed())),
@@ -192,6 +194,7 @@ impl Guide {
             along: 0.0,
             best_along: 0.0,
             stalled_for: 0.0,
+            failed_here: false,
             replans: 0,
             planning: started.elapsed(),
         })
@@ -243,7 +246,8 @@ impl Guide {
         } else {
             self.stalled_for += dt;
         }
-        let due = off > self.params.replan_distance || self.stalled_for > self.params.replan_after;
+        let due =
+            (off > self.params.replan_distance && !self.failed_here) || self.stalled_for > self.params.replan_after;
         if due && self.replans < self.params.max_replans {
             self.replan(position);
         }
@@ -277,6 +281,11 @@ impl Guide {
             self.plan = plan;
             self.along = 0.0;
             self.best_along = 0.0;
+            self.failed_here = false;
+        } else {
+            // No path from here: retry when `replan_after` has passed, not on every step
+            // the robot stays off the path.
+            self.failed_here = true;
         }
         self.planning += started.elapsed();
     }

@@ -147,11 +147,6 @@ impl TangentGraph {
         })
     }
 
-    /// Whether the segment `a`–`b` stays outside every disc (touching allowed), ignoring `skip`.
-    pub fn segment_free(&self, a: Vec2, b: Vec2, skip: [u32; 2]) -> bool {
-        self.segment_free_counted(a, b, |k| skip.contains(&(k as u32))).0
-    }
-
     /// Whether the segment from `a` to `b` stays outside every disc that does not hold `a`
     /// (touching allowed): what a robot inside a disc sees ahead of it.
     pub fn segment_free_from(&self, a: Vec2, b: Vec2) -> bool {
@@ -174,9 +169,7 @@ impl TangentGraph {
         if !self.point_free(start, [NO_DISC; 2]) || !self.point_free(goal, [NO_DISC; 2]) {
             return Err(NoPlan::Unreachable);
         }
-        let mut search = Search::new(self, start, goal);
-        search.budget = budget;
-        search.run()
+        Search::new(self, start, goal, budget).run()
     }
 
     /// [`TangentGraph::plan_within`] with the default budget; `None` when no path was found.
@@ -260,7 +253,7 @@ struct Search<'a> {
 }
 
 impl<'a> Search<'a> {
-    fn new(graph: &'a TangentGraph, start: Vec2, goal: Vec2) -> Self {
+    fn new(graph: &'a TangentGraph, start: Vec2, goal: Vec2, budget: u64) -> Self {
         let endpoint = |pos| Node { pos, disc: NO_DISC, angle: 0.0, partner: NO_DISC, slot: 0 };
         Self {
             graph,
@@ -273,7 +266,7 @@ impl<'a> Search<'a> {
             parent: vec![(START, 0), (START, 0)],
             closed: vec![false, false],
             open: BinaryHeap::new(),
-            budget: DEFAULT_BUDGET,
+            budget,
         }
     }
 
@@ -320,7 +313,8 @@ impl<'a> Search<'a> {
         Err(NoPlan::Unreachable)
     }
 
-    /// [`TangentGraph::segment_free`], charged by the cells it walked.
+    /// Whether the segment `a`–`b` stays outside every disc (touching allowed) that `skip`
+    /// does not exclude, charged by the cells it walked.
     fn free(&mut self, a: Vec2, b: Vec2, skip: [u32; 2]) -> bool {
         let (free, walked) = self.graph.segment_free_counted(a, b, |k| skip.contains(&(k as u32)));
         self.charge(walked);

@@ -115,7 +115,8 @@ where
             controller_calls: 0,
             timed_calls: 0,
             steps: 0,
-            outcome: None,
+            // No path: the run ends before its first step.
+            outcome: (plan == PlanStatus::Unreachable).then_some(Outcome::Unreachable),
         }
     }
 
@@ -148,9 +149,7 @@ where
         self.best = self.best.min(self.guide.as_ref().map_or(distance, Guide::remaining));
         // The certificate first: a step that touched an obstacle on its way to the goal ends
         // the run as a collision, never as `reached`.
-        let ended = if self.plan == PlanStatus::Unreachable {
-            Some(Outcome::Unreachable)
-        } else if self.certificate.report().verdict == Verdict::Collision && c.episode.stop_on_collision {
+        let ended = if self.certificate.report().verdict == Verdict::Collision && c.episode.stop_on_collision {
             Some(Outcome::Collision)
         } else if distance <= c.episode.goal_tolerance {
             Some(Outcome::Reached)

@@ -80,7 +80,7 @@ pub fn recorded_poses(map: &Map, config: &Config) -> Vec<Pose> {
 /// Median over `batches` of the mean time of one call of `f` \[ns\], `iters` calls a batch.
 pub fn time_ns(batches: usize, iters: usize, mut f: impl FnMut(usize)) -> Real {
     let iters = iters.max(1);
-    let mut samples: Vec<Real> = (0..batches.max(1))
+    let samples: Vec<Real> = (0..batches.max(1))
         .map(|_| {
             let t = Instant::now();
             for i in 0..iters {
@@ -89,6 +89,11 @@ pub fn time_ns(batches: usize, iters: usize, mut f: impl FnMut(usize)) -> Real {
             t.elapsed().as_nanos() as Real / iters as Real
         })
         .collect();
+    median(samples)
+}
+
+/// The median (the upper one of an even count) of non-empty `samples`.
+pub fn median(mut samples: Vec<Real>) -> Real {
     samples.sort_by(Real::total_cmp);
     samples[samples.len() / 2]
 }
@@ -142,10 +147,7 @@ pub struct BareWorld {
 impl BareWorld {
     /// The world of `map`, built as [`crate::sim::RapierPlant`] builds it.
     pub fn new(map: &Map, config: &Config) -> Self {
-        let mut world = empty_world(config);
-        let regions = Regions::for_maps([(map.start.position(), &map.obstacles[..])], config);
-        let offset = regions.offset(0, map.start.position(), &map.obstacles, config);
-        let robot = RobotBody::insert(&mut world, config, map.start, &map.obstacles, offset);
+        let (world, robot) = RobotBody::alone(config, map.start, &map.obstacles);
         Self { world, robot }
     }
 

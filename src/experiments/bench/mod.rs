@@ -72,7 +72,7 @@ pub fn time_passes<S>(
     mut setup: impl FnMut() -> S,
     mut pass: impl FnMut(&mut S),
 ) -> Real {
-    let mut samples: Vec<Real> = (0..batches.max(1))
+    let samples: Vec<Real> = (0..batches.max(1))
         .map(|_| {
             let mut state = setup();
             let t = Instant::now();
@@ -80,8 +80,7 @@ pub fn time_passes<S>(
             t.elapsed().as_nanos() as Real / steps.max(1) as Real
         })
         .collect();
-    samples.sort_by(Real::total_cmp);
-    samples[samples.len() / 2]
+    fixtures::median(samples)
 }
 
 /// The replay figures of one recorded episode.

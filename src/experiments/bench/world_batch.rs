@@ -3,7 +3,7 @@
 //! (bare rapier replaying the same runs' velocity changes with the same bodies, alone or
 //! shared the same way), all on the same maps in one run, the subjects interleaved.
 
-use super::fixtures::{BareWorld, RecordedEpisode, record_episode, replay_shared};
+use super::fixtures::{BareWorld, RecordedEpisode, median, record_episode, replay_shared};
 use crate::config::Config;
 use crate::controller::ControllerKind;
 use crate::math::Real;
@@ -82,11 +82,6 @@ fn seconds(f: impl FnOnce() -> usize) -> Real {
     let t = Instant::now();
     std::hint::black_box(f());
     t.elapsed().as_secs_f64()
-}
-
-fn median(mut v: Vec<Real>) -> Real {
-    v.sort_by(Real::total_cmp);
-    v[v.len() / 2]
 }
 
 /// The figures on `n` maps with K = `world_batch`, `rounds` interleaved rounds.

@@ -91,6 +91,16 @@ impl RobotBody {
         }
     }
 
+    /// A world of its own holding the robot and `obstacles`, in region 0 of the frame's
+    /// regions for this map alone.
+    pub fn alone(config: &Config, start: Pose, obstacles: &[Obstacle]) -> (PhysicsWorld, Self) {
+        let mut world = empty_world(config);
+        let regions = Regions::for_maps([(start.position(), obstacles)], config);
+        let offset = regions.offset(0, start.position(), obstacles, config);
+        let body = Self::insert(&mut world, config, start, obstacles, offset);
+        (world, body)
+    }
+
     /// Takes the robot and its obstacles out of `world`.
     pub fn remove(self, world: &mut PhysicsWorld) {
         if let Some(collider) = self.obstacles {
@@ -198,10 +208,7 @@ pub struct RapierPlant {
 impl RapierPlant {
     /// A world without gravity holding the robot at `start` and `obstacles` as fixed balls.
     pub fn new(config: &Config, start: Pose, obstacles: &[Obstacle]) -> Self {
-        let mut world = empty_world(config);
-        let regions = Regions::for_maps([(start.position(), obstacles)], config);
-        let offset = regions.offset(0, start.position(), obstacles, config);
-        let body = RobotBody::insert(&mut world, config, start, obstacles, offset);
+        let (world, body) = RobotBody::alone(config, start, obstacles);
         Self { world, body, actuated: false }
     }
 
