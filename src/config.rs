@@ -45,6 +45,8 @@ pub struct Config {
     pub dwa: crate::baselines::dwa::DwaParams,
     /// Global guidance (off by default).
     pub guidance: crate::guidance::GuidanceParams,
+    /// What the robot senses (every obstacle by default).
+    pub sensing: crate::controller::SensingParams,
 }
 
 /// A named starting configuration.
@@ -105,6 +107,7 @@ impl Config {
         self.disturbance.validate()?;
         self.dwa.validate()?;
         self.guidance.validate()?;
+        self.sensing.validate()?;
         if self.plant.time_step > self.episode.time_limit {
             return Err(ConfigError::Inconsistent("plant.time_step is longer than episode.time_limit"));
         }

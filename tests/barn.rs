@@ -107,7 +107,7 @@ fn a_batch_over_a_directory_equals_the_maps_run_one_by_one() {
     let dir = root().join("maps/barn");
     let out = hybridnav(&["stress", dir.to_str().unwrap(), "--json", "--jobs", "2"]);
     let r = report(&out);
-    assert_eq!(r.episodes.len(), 11);
+    assert_eq!(r.episodes.len(), 12);
     assert!(r.summary.barn_metric_mean.is_some());
     for e in &r.episodes {
         let file = e.map.as_deref().expect("the episode names its map file");

@@ -178,7 +178,19 @@ fn report_page_sorts_and_replays_a_failure() {
     let Some(browser) = browser_or_skip("report page") else { return };
     let dir = scratch("report");
     let html = dir.join("barn.html");
-    let out = hybridnav(&["stress", map_path("barn").to_str().unwrap(), "--html", html.to_str().unwrap(), "--json"]);
+    // Without the boundary escape, world 58 fails: a failure to replay.
+    let config = dir.join("no-escape.ron");
+    std::fs::write(&config, "(extensions: (boundary_escape: (enabled: false)))").unwrap();
+    let barn = map_path("barn");
+    let out = hybridnav(&[
+        "stress",
+        barn.to_str().unwrap(),
+        "--config",
+        config.to_str().unwrap(),
+        "--html",
+        html.to_str().unwrap(),
+        "--json",
+    ]);
     assert!(out.status.code().is_some_and(|c| c <= 1), "{}", String::from_utf8_lossy(&out.stderr));
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let episodes = report["episodes"].as_array().unwrap();
@@ -187,7 +199,7 @@ fn report_page_sorts_and_replays_a_failure() {
         .filter(|e| e["outcome"] != "reached" || e["verdict"] == "collision")
         .map(|e| e["index"].as_u64().unwrap())
         .collect();
-    assert!(!failing.is_empty(), "barn-58 fails without guidance");
+    assert!(!failing.is_empty(), "barn-58 fails without guidance and escape");
     let shortest = episodes
         .iter()
         .min_by(|a, b| a["path_length_m"].as_f64().unwrap().total_cmp(&b["path_length_m"].as_f64().unwrap()))

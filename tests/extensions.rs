@@ -21,7 +21,8 @@ fn records(config: &Config, density: Density, obstacles: usize, maps: usize) -> 
 }
 
 /// Every extension's switch is live: flipping it in the default changes at least one episode
-/// of a small batch where it can act (dense or sparse clutter; the `standard` rule for ξ).
+/// of a small batch where it can act (dense or sparse clutter; the `standard` rule for ξ;
+/// reversal with the boundary escape off, whose stall comes first).
 #[test]
 fn every_extension_switch_changes_some_episode() {
     let full = Config::preset(Preset::Hybridnav);
@@ -30,10 +31,17 @@ fn every_extension_switch_changes_some_episode() {
     let dense = records(&full, Density::Dense, 30, 24);
     let sparse = records(&full, Density::Sparse, 20, 24);
     let std_sparse = records(&standard, Density::Sparse, 20, 24);
+    let mut no_escape = full.clone();
+    no_escape.extensions.boundary_escape.enabled = false;
+    let no_escape_dense = records(&no_escape, Density::Dense, 30, 24);
     for x in Extension::ALL {
         let mut without = full.clone();
         without.extensions.set_enabled(x, !full.extensions.is_enabled(x));
-        let changed = if x == Extension::DetectionMargin {
+        let changed = if x == Extension::Reversal {
+            // The escape's stall (8 s) comes before the reversal's (12 s): it acts without it.
+            without.extensions.boundary_escape.enabled = false;
+            records(&without, Density::Dense, 30, 24) != no_escape_dense
+        } else if x == Extension::DetectionMargin {
             without.selection.rule = SelectionRule::Standard;
             records(&without, Density::Sparse, 20, 24) != std_sparse
         } else {

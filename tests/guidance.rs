@@ -243,12 +243,15 @@ fn an_enclosed_target_is_reported_unreachable() {
     assert!(String::from_utf8_lossy(&run.stdout).contains("unreachable"));
 }
 
-/// BARN world 58 (shipped) traps the reactive controller behind a wall; guided, it reaches
-/// the target without collision, on a path close to the planned one.
+/// BARN world 58 (shipped) traps the reactive controller without its boundary escape behind
+/// a wall; guided, it reaches the target without collision, on a path close to the planned
+/// one.
 #[test]
 fn guidance_finishes_a_barn_world_the_reactive_controller_does_not() {
     let map = load("barn/barn-58.ron");
-    let reactive = run_map(&map, &RunSettings::new(Config::default(), None, ControllerKind::Hybrid), |_| {});
+    let mut no_escape = Config::default();
+    no_escape.extensions.boundary_escape.enabled = false;
+    let reactive = run_map(&map, &RunSettings::new(no_escape, None, ControllerKind::Hybrid), |_| {});
     assert_eq!(reactive.outcome, Outcome::Stuck);
     let result = run_map(&map, &RunSettings::new(guided(), None, ControllerKind::Hybrid), |_| {});
     assert_eq!(result.outcome, Outcome::Reached);

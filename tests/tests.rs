@@ -16,6 +16,9 @@ mod cli;
 mod clutter;
 /// Config: RON round trip, unknown fields, invalid values.
 mod config;
+/// Boundary escape: a U-trap, an enclosed target, tracking on clusters, BARN worlds; the
+/// sensing range.
+mod escape;
 /// Each extension's switch is live; the latch, urgency and gate contracts.
 mod extensions;
 /// Tables 1–2, the sign check, the fast inference path against eq. (5)–(6).

@@ -612,8 +612,8 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
         let output = AblationOutput {
             maps: count,
             seed: args.set.seed,
-            obstacles: args.set.obstacles,
-            density: spec.clutter.density.label(),
+            obstacles: if batch_maps.set.is_some() { 0 } else { args.set.obstacles },
+            density: if batch_maps.set.is_some() { "map-set" } else { spec.clutter.density.label() },
             selection: config.selection.rule.label(),
             guidance: config.guidance.mode.label(),
             rows: &rows,
@@ -622,15 +622,17 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
     } else if args.markdown {
         emit(&to_markdown(&rows))?;
     } else {
-        let mut text = format!(
-            "ablation: {} {} maps, {} obstacles, seed {}, {}, guidance {}\n",
-            count,
-            spec.clutter.density.label(),
-            args.set.obstacles,
-            args.set.seed,
-            config.selection.rule.label(),
-            config.guidance.mode.label()
-        );
+        let maps = match &batch_maps.set {
+            Some(_) => format!("{count} maps from files"),
+            None => format!(
+                "{count} {} maps, {} obstacles, seed {}",
+                spec.clutter.density.label(),
+                args.set.obstacles,
+                args.set.seed
+            ),
+        };
+        let mut text =
+            format!("ablation: {maps}, {}, guidance {}\n", config.selection.rule.label(), config.guidance.mode.label());
         text.push_str(&hybridnav::experiments::ablation::to_text(&rows));
         emit(&text)?;
     }

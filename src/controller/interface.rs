@@ -42,4 +42,10 @@ pub trait Controller {
 
     /// Forgets every state of the last episode.
     fn reset(&mut self);
+
+    /// Obstacle boundary walked this episode by an escape that follows it \[m\], which the
+    /// episode counts as progress towards the target (0 for controllers without one).
+    fn boundary_walked(&self) -> Real {
+        0.0
+    }
 }

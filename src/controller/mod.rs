@@ -5,16 +5,18 @@ mod clusters;
 mod interface;
 mod obstacle_set;
 mod pid_tracker;
+mod sensing;
 mod spatial_grid;
 
 pub use clusters::overlap_components;
 pub use interface::Controller;
 pub use obstacle_set::ObstacleSet;
 pub use pid_tracker::{PidParams, PidState, Tracker, TrackingParams, pid_law};
+pub use sensing::SensingParams;
 pub use spatial_grid::SpatialGrid;
 
 use crate::config::Config;
-use crate::extensions::{ClusterLatch, Extensions, GateState, LagModel, Progress};
+use crate::extensions::{ClusterLatch, Extensions, FollowStep, Following, GateState, LagModel, Progress};
 use crate::math::{Pose, Real, Vec2};
 use crate::paper::action_selection::SelectionRule;
 use crate::paper::attraction::{AttractionController, TargetInputs};
@@ -64,6 +66,10 @@ impl Controller for HybridController {
 
     fn reset(&mut self) {
         HybridController::reset(self);
+    }
+
+    fn boundary_walked(&self) -> Real {
+        self.walked + self.following.map_or(0.0, |f| f.walked())
     }
 }
 
@@ -117,6 +123,12 @@ pub struct HybridController {
     latch: ClusterLatch,
     progress: Progress,
     actuators: Option<LagModel>,
+    /// Boundary escape: the spell under way, the stall count that starts one, the boundary
+    /// walked in spells that ended, and the last leave distance.
+    following: Option<Following>,
+    escape_progress: Progress,
+    walked: Real,
+    left_at: Real,
 }
 
 impl HybridController {
@@ -141,6 +153,10 @@ impl HybridController {
                 let lag = f.lag(config.disturbance.actuator_lag);
                 (f.enabled && lag > 0.0).then(|| LagModel::new(lag))
             },
+            following: None,
+            escape_progress: Progress::default(),
+            walked: 0.0,
+            left_at: Real::INFINITY,
         }
     }
 
@@ -154,6 +170,11 @@ impl HybridController {
         self.avoidance.as_ref()
     }
 
+    /// The boundary escape's spell under way, if any.
+    pub fn following(&self) -> Option<&Following> {
+        self.following.as_ref()
+    }
+
     /// The cluster and direction latched by direction inheritance, if any.
     pub fn latched(&self) -> Option<(u32, Direction)> {
         self.latch.get()
@@ -164,6 +185,10 @@ impl HybridController {
         self.avoidance = None;
         self.latch.clear();
         self.progress = Progress::default();
+        self.following = None;
+        self.escape_progress = Progress::default();
+        self.walked = 0.0;
+        self.left_at = Real::INFINITY;
         if let Some(model) = self.actuators.as_mut() {
             model.reset();
         }
@@ -226,7 +251,12 @@ impl HybridController {
                     Tracker::Smc => sliding_mode_law(error, &reference, &self.gains, kappa),
                     Tracker::Pid => pid_law(error, &reference, &self.tracking.pid, &mut active.pid, dt),
                 };
-                active.virtual_target = active.cycle.advance(active.virtual_target, dt * gate);
+                let pace = if self.following.is_some() {
+                    Following::pace(&active.cycle, pose.position(), active.virtual_target)
+                } else {
+                    1.0
+                };
+                active.virtual_target = active.cycle.advance(active.virtual_target, dt * gate * pace);
                 ControlOutput {
                     wheels: WheelSpeeds::from_unicycle(v, w, self.wheel_base).saturate(self.wheel_speed_max),
                     mode: Mode::Avoidance,
@@ -243,12 +273,34 @@ impl HybridController {
     /// direction of eq. (8)–(9), or the cluster's latched one (direction inheritance); no
     /// progress for a while reverses it (reversal).
     fn update_selection(&mut self, robot: Vec2, heading: Vec2, target: Vec2, obstacles: &ObstacleSet, dt: Real) {
+        if self.follow_boundary(robot, target, obstacles) {
+            return;
+        }
         let active = self.avoidance.map(|a| a.obstacle);
-        match obstacles.select(self.rule, robot, heading, target, active) {
+        let chosen = obstacles.select(self.rule, robot, heading, target, active);
+        let escape = &self.extensions.boundary_escape;
+        if let Some(chosen) = chosen
+            && escape.enabled
+            && let Some(current) = self.avoidance
+            && self.escape_progress.stalled_for(escape.after, escape.min_progress, robot, target, dt)
+        {
+            let hit_distance = (target - robot).norm().min(self.left_at);
+            let direction = if obstacles.cluster(chosen.index) == obstacles.cluster(current.obstacle) {
+                current.cycle.direction
+            } else {
+                self.limit_cycle_for(obstacles, chosen.index, robot, target).direction
+            };
+            let following = Following::start(obstacles, chosen.index, direction, robot, hit_distance);
+            self.following = Some(following);
+            self.track_disc(obstacles, following.disc(), robot);
+            return;
+        }
+        match chosen {
             None => {
                 self.avoidance = None;
                 self.latch.clear();
                 self.progress.reset(robot, target);
+                self.escape_progress.reset(robot, target);
             }
             Some(chosen) if active == Some(chosen.index) => {
                 if self.progress.stalled(&self.extensions.reversal, robot, target, dt)
@@ -266,6 +318,45 @@ impl HybridController {
                 cycle.direction = self.latch.direction(&self.extensions.inherit_direction, cluster, cycle.direction);
                 self.latch.remember(cluster, cycle.direction);
                 self.start_avoidance(chosen.index, cycle, robot);
+            }
+        }
+    }
+
+    /// Boundary escape's step while a spell is under way: track the disc it names (a new
+    /// limit cycle at a hand-over), or end the spell. Returns whether it still follows.
+    fn follow_boundary(&mut self, robot: Vec2, target: Vec2, obstacles: &ObstacleSet) -> bool {
+        let Some(following) = self.following.as_mut() else { return false };
+        let reference = self.avoidance.map_or(robot, |a| a.virtual_target);
+        let escape = &self.extensions.boundary_escape;
+        match following.step(escape, obstacles, self.rule, (robot, reference), target) {
+            FollowStep::Track(disc) => {
+                self.track_disc(obstacles, disc, reference);
+                true
+            }
+            FollowStep::Leave => {
+                self.walked += following.walked();
+                self.left_at = (target - robot).norm();
+                self.following = None;
+                self.escape_progress.reset(robot, target);
+                self.progress.reset(robot, target);
+                false
+            }
+        }
+    }
+
+    /// The following spell tracks `disc`'s circle with the virtual target at `reference`: a
+    /// new limit cycle at a hand-over, where the virtual target carries on (a corner of one
+    /// path, not a new start).
+    fn track_disc(&mut self, obstacles: &ObstacleSet, disc: usize, reference: Vec2) {
+        let Some(following) = self.following else { return };
+        match self.avoidance.as_mut() {
+            Some(active) if active.obstacle == disc => active.virtual_target = reference,
+            _ => {
+                let centre = obstacles.obstacles()[disc].centre();
+                let radius = obstacles.convergence_radius(disc);
+                let cycle = LimitCycle::new(centre, radius, following.direction(), &self.limit_cycle);
+                self.latch.remember(following.cluster(), following.direction());
+                self.start_avoidance(disc, cycle, reference);
             }
         }
     }

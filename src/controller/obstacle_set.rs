@@ -21,6 +21,8 @@ pub struct ObstacleSet {
     urgency: Option<Urgency>,
     grid: SpatialGrid,
     safety: Option<SafetyFilter>,
+    /// Body radius plus the sensing range (∞ when unlimited).
+    sensed_gap: Real,
 }
 
 impl ObstacleSet {
@@ -54,6 +56,7 @@ impl ObstacleSet {
             keep_active: x.keep_active.enabled,
             urgency: x.urgency.enabled.then(|| x.urgency.clone()),
             safety,
+            sensed_gap: config.sensing.range.map_or(Real::INFINITY, |range| rr + range),
         }
     }
 
@@ -76,6 +79,13 @@ impl ObstacleSet {
     /// through others, share one.
     pub fn cluster(&self, index: usize) -> u32 {
         self.clusters[index]
+    }
+
+    /// Whether the robot at `robot` senses obstacle `index` (always, without a range).
+    #[inline]
+    pub fn senses(&self, robot: Vec2, index: usize) -> bool {
+        let o = &self.obstacles[index];
+        self.sensed_gap.is_infinite() || (o.centre() - robot).norm() - o.radius <= self.sensed_gap
     }
 
     /// Number of obstacles.
@@ -149,7 +159,8 @@ impl ObstacleSet {
         let mut best: Option<(usize, Real)> = None;
         self.grid.for_each_near(robot, |i| {
             let centre = self.obstacles[i].centre();
-            if let Some(depth) = urgent_depth(robot, heading, centre, self.convergence_radii[i])
+            if self.senses(robot, i)
+                && let Some(depth) = urgent_depth(robot, heading, centre, self.convergence_radii[i])
                 && best.is_none_or(|(_, d)| depth < d)
             {
                 best = Some((i, depth));
@@ -159,6 +170,9 @@ impl ObstacleSet {
     }
 
     fn consider(&self, rule: SelectionRule, robot: Vec2, target: Vec2, i: usize, best: &mut Option<Annoyance>) {
+        if !self.senses(robot, i) {
+            return;
+        }
         let centre = self.obstacles[i].centre();
         if let Some((along, distance)) =
             annoyance(rule, robot, target, centre, self.convergence_radii[i], self.detection_margin)
@@ -210,11 +224,17 @@ impl ObstacleSet {
 
     /// The paper's choice (what [`ObstacleSet::select`] falls back to): by the scan for up to
     /// `SCAN_LIMIT` (128) obstacles, through the grid for more. Both give the same obstacle.
+    /// With a sensing range, among the sensed obstacles only (the grid's order of visits
+    /// breaks no tie: equal projections go to the lower index).
     pub fn select_by_rule(&self, rule: SelectionRule, robot: Vec2, target: Vec2) -> Option<Annoyance> {
-        if self.obstacles.len() <= SCAN_LIMIT {
-            self.select_by_scan(rule, robot, target)
-        } else {
+        if self.obstacles.len() > SCAN_LIMIT {
             self.select_by_grid(rule, robot, target)
+        } else if self.sensed_gap.is_finite() {
+            let mut best = None;
+            (0..self.obstacles.len()).for_each(|i| self.consider(rule, robot, target, i, &mut best));
+            best
+        } else {
+            self.select_by_scan(rule, robot, target)
         }
     }
 

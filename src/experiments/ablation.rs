@@ -40,7 +40,7 @@ pub struct AblationRow {
 /// use hybridnav::experiments::ablation::ladder;
 /// let rungs = ladder(&hybridnav::Config::default());
 /// assert_eq!(rungs[0].label, "paper");
-/// assert_eq!(rungs.iter().filter(|r| r.label.starts_with("hybridnav −")).count(), 9);
+/// assert_eq!(rungs.iter().filter(|r| r.label.starts_with("hybridnav −")).count(), 10);
 /// assert_eq!(rungs.iter().filter(|r| r.label.starts_with("hybridnav +")).count(), 1);
 /// ```
 pub fn ladder(config: &Config) -> Vec<Rung> {

@@ -7,6 +7,7 @@
 //! `keep_active`, which measured worse.
 
 mod alignment_gate;
+mod boundary_escape;
 mod detection_margin;
 mod dimensionless_surface;
 mod direction_inheritance;
@@ -18,6 +19,7 @@ mod safety_filter;
 mod urgency;
 
 pub use alignment_gate::{AlignmentGate, GateState};
+pub use boundary_escape::{BoundaryEscape, FollowStep, Following};
 pub use detection_margin::DetectionMargin;
 pub use dimensionless_surface::DimensionlessSurface;
 pub use direction_inheritance::{ClusterLatch, InheritDirection};
@@ -55,6 +57,8 @@ pub struct Extensions {
     pub reversal: Reversal,
     /// The CBF speed limit.
     pub safety_filter: SafetyFilterParams,
+    /// A stalled avoidance follows its cluster's boundary (Bug-style).
+    pub boundary_escape: BoundaryEscape,
 }
 
 /// One extension, by name (the ablation's rows and `--without`).
@@ -81,12 +85,14 @@ pub enum Extension {
     Reversal,
     /// [`SafetyFilterParams`].
     SafetyFilter,
+    /// [`BoundaryEscape`].
+    BoundaryEscape,
 }
 
 impl Extension {
     /// Every extension, in the order the ablation ladder adds them: the tracking changes
     /// first, then the attraction, then selection's open cases, the safety layer last.
-    pub const ALL: [Extension; 10] = [
+    pub const ALL: [Extension; 11] = [
         Extension::DimensionlessSurface,
         Extension::AlignmentGate,
         Extension::FarFieldTurning,
@@ -96,6 +102,7 @@ impl Extension {
         Extension::RcShrink,
         Extension::InheritDirection,
         Extension::Reversal,
+        Extension::BoundaryEscape,
         Extension::SafetyFilter,
     ];
 
@@ -112,6 +119,7 @@ impl Extension {
             Extension::InheritDirection => "inherit_direction",
             Extension::Reversal => "reversal",
             Extension::SafetyFilter => "safety_filter",
+            Extension::BoundaryEscape => "boundary_escape",
         }
     }
 }
@@ -139,6 +147,7 @@ impl Extensions {
             Extension::InheritDirection => self.inherit_direction.enabled,
             Extension::Reversal => self.reversal.enabled,
             Extension::SafetyFilter => self.safety_filter.enabled,
+            Extension::BoundaryEscape => self.boundary_escape.enabled,
         }
     }
 
@@ -155,6 +164,7 @@ impl Extensions {
             Extension::InheritDirection => &mut self.inherit_direction.enabled,
             Extension::Reversal => &mut self.reversal.enabled,
             Extension::SafetyFilter => &mut self.safety_filter.enabled,
+            Extension::BoundaryEscape => &mut self.boundary_escape.enabled,
         };
         *slot = on;
     }
@@ -166,6 +176,7 @@ impl Extensions {
         self.urgency.validate()?;
         self.rc_shrink.validate()?;
         self.reversal.validate()?;
+        self.boundary_escape.validate()?;
         self.safety_filter.validate()
     }
 }

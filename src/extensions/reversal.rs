@@ -3,8 +3,9 @@
 //!
 //! NOTE: SPEC §3's endless orbiting. A dead end between circles (a notch of a cluster) would
 //! otherwise hold the robot on the same arc until the run ends `stuck`. The reversed direction
-//! is latched for the cluster (see `direction_inheritance`). Measured effect: see the ablation
-//! table in the README. Off: `extensions.reversal.enabled: false`.
+//! is latched for the cluster (see `direction_inheritance`). With `boundary_escape` on, whose
+//! stall (8 s by default) comes first, it never acts; it matters with the escape off. Measured
+//! effect: see the ablation table in the README. Off: `extensions.reversal.enabled: false`.
 
 use crate::math::{ParamError, Real, Vec2, check_non_negative, check_positive};
 use serde::{Deserialize, Serialize};
@@ -60,17 +61,20 @@ impl Progress {
     /// Whether the robot has gained less than `min_progress` for `after` seconds (then the
     /// count restarts). Always `false` when the extension is off.
     pub fn stalled(&mut self, params: &Reversal, robot: Vec2, target: Vec2, dt: Real) -> bool {
-        if !params.enabled {
-            return false;
-        }
+        params.enabled && self.stalled_for(params.after, params.min_progress, robot, target, dt)
+    }
+
+    /// Whether the robot has gained less than `min_progress` for `after` seconds (then the
+    /// count restarts).
+    pub fn stalled_for(&mut self, after: Real, min_progress: Real, robot: Vec2, target: Vec2, dt: Real) -> bool {
         let d = (target - robot).norm();
-        if d < self.best - params.min_progress {
+        if d < self.best - min_progress {
             self.best = d;
             self.since = 0.0;
             return false;
         }
         self.since += dt;
-        if self.since >= params.after {
+        if self.since >= after {
             self.best = self.best.min(d);
             self.since = 0.0;
             return true;

@@ -41,6 +41,8 @@ pub struct ClosedLoop<'a, C> {
     /// Progress is the distance to go: along the path under guidance, else straight.
     best: Real,
     best_at_checkpoint: Real,
+    /// The controller's boundary walked at the last checkpoint (boundary escape).
+    walked_at_checkpoint: Real,
     path_length: Real,
     activations: usize,
     switches: usize,
@@ -83,6 +85,7 @@ where
         };
         let planned_length = guide.as_ref().map_or(0.0, |g| g.plan().length);
         let best = guide.as_ref().map_or((pose.position() - target).norm(), Guide::remaining);
+        let walked_at_checkpoint = controller.boundary_walked();
         Self {
             map,
             config,
@@ -102,6 +105,7 @@ where
             pose,
             best,
             best_at_checkpoint: best,
+            walked_at_checkpoint,
             path_length: 0.0,
             activations: 0,
             switches: 0,
@@ -156,8 +160,12 @@ where
         } else if steps >= self.max_steps {
             Some(Outcome::Timeout)
         } else if steps > 0 && steps.is_multiple_of(self.stuck_steps) {
-            let stuck = self.best_at_checkpoint - self.best < c.episode.stuck_progress;
+            // A boundary walked by an escape is progress too: the way round an obstacle.
+            let walked = self.controller.boundary_walked();
+            let progress = self.best_at_checkpoint - self.best + (walked - self.walked_at_checkpoint);
+            let stuck = progress < c.episode.stuck_progress;
             self.best_at_checkpoint = self.best;
+            self.walked_at_checkpoint = walked;
             stuck.then_some(Outcome::Stuck)
         } else {
             None
