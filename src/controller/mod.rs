@@ -271,7 +271,8 @@ impl HybridController {
 
     /// Action selection (§3.2): keep, switch or end the avoidance. A new avoidance takes the
     /// direction of eq. (8)–(9), or the cluster's latched one (direction inheritance); no
-    /// progress for a while reverses it (reversal).
+    /// progress for a while starts following the cluster's boundary (boundary escape, which
+    /// then decides until it leaves), or with the escape off reverses the direction (reversal).
     fn update_selection(&mut self, robot: Vec2, heading: Vec2, target: Vec2, obstacles: &ObstacleSet, dt: Real) {
         if self.follow_boundary(robot, target, obstacles) {
             return;
