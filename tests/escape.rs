@@ -271,3 +271,17 @@ fn behind_an_actuator_lag_the_escape_frees_the_robot_without_contact() {
     config.extensions.boundary_escape.enabled = false;
     assert_eq!(run(&scene, &config).outcome, Outcome::Stuck);
 }
+
+/// The virtual target waits for a robot held back (`max_lead`): on a generated dense map the
+/// default follows a cluster to the target; with a virtual target that never waits, the robot
+/// loses it round a corner and the run fails.
+#[test]
+fn the_virtual_target_waits_for_a_robot_held_back() {
+    let mut config = Config::default();
+    let spec = hybridnav::scenario::ClutterSpec::new(30, hybridnav::scenario::Density::Dense, &config);
+    let scene = hybridnav::scenario::clutter::generate(11524507116403575597, &spec).expect("generates");
+    let waiting = run(&scene, &config);
+    assert_eq!(waiting.outcome, Outcome::Reached, "{waiting:?}");
+    config.extensions.boundary_escape.max_lead = 1e9;
+    assert_ne!(run(&scene, &config).outcome, Outcome::Reached);
+}

@@ -252,7 +252,7 @@ impl HybridController {
                     Tracker::Pid => pid_law(error, &reference, &self.tracking.pid, &mut active.pid, dt),
                 };
                 let pace = if self.following.is_some() {
-                    Following::pace(&active.cycle, pose.position(), active.virtual_target)
+                    Following::pace(&x.boundary_escape, &active.cycle, pose.position(), active.virtual_target)
                 } else {
                     1.0
                 };

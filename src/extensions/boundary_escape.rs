@@ -22,8 +22,8 @@
 //!   step at the virtual target, which runs ahead of the robot. On the boundary of the union
 //!   the virtual target runs along its disc's arc until it enters the next disc at their
 //!   crossing, which then takes over: in one sense of rotation, the outer boundary is the
-//!   chain of those arcs. The virtual target waits while it leads the robot by a fifth of the
-//!   radius, so a robot held back does not lose it.
+//!   chain of those arcs. The virtual target waits while it leads the robot by `max_lead` (a
+//!   fifth) of the radius, so a robot held back does not lose it.
 //! - **Leave.** The robot is `min_progress` closer to the target than the hit distance, and the
 //!   first annoying obstacle on the line to the target (the paper's proposed rule), if any, is
 //!   not of C. It returns to action selection; the leave distance is kept for the next hit.
@@ -71,18 +71,23 @@ pub struct BoundaryEscape {
     pub after: Real,
     /// Progress that counts, towards the target and for the leave rule \[m\] (default 0.01).
     pub min_progress: Real,
+    /// How far the virtual target may lead the robot, in radii of its circle (default 0.2):
+    /// it slows from half of this and stops at it, so that a robot held back does not lose it.
+    pub max_lead: Real,
 }
 
 impl Default for BoundaryEscape {
     fn default() -> Self {
-        Self { enabled: true, after: 8.0, min_progress: 0.01 }
+        Self { enabled: true, after: 8.0, min_progress: 0.01, max_lead: 0.2 }
     }
 }
 
 impl BoundaryEscape {
-    /// `after` and `min_progress` > 0 (a zero progress would allow endless leaves), finite.
+    /// `after`, `min_progress` and `max_lead` > 0 (a zero progress would allow endless leaves),
+    /// finite.
     pub fn validate(&self) -> Result<(), ParamError> {
         check_positive("extensions.boundary_escape.after", self.after)?;
+        check_positive("extensions.boundary_escape.max_lead", self.max_lead)?;
         check_positive("extensions.boundary_escape.min_progress", self.min_progress)
     }
 }
@@ -162,18 +167,18 @@ impl Following {
     }
 
     /// How fast the virtual target may advance on `cycle` (0 to 1): it slows while it leads
-    /// the robot, along its direction of motion, by more than a tenth of the circle's radius,
-    /// and stops at a fifth. A virtual target behind the robot runs at full pace. Only the
+    /// the robot, along its direction of motion, by more than `max_lead`/2 radii of the circle,
+    /// and stops at `max_lead`. A virtual target behind the robot runs at full pace. Only the
     /// virtual target waits: the law's feed-forward keeps the reference speed, so the robot
     /// catches up.
-    pub fn pace(cycle: &LimitCycle, robot: Vec2, reference: Vec2) -> Real {
+    pub fn pace(params: &BoundaryEscape, cycle: &LimitCycle, robot: Vec2, reference: Vec2) -> Real {
         let along = cycle.field(reference);
         let speed = along.norm();
         if speed == 0.0 {
             return 1.0;
         }
         let lead = (reference - robot).dot(&along) / speed;
-        (2.0 - lead / (0.1 * cycle.radius)).clamp(0.0, 1.0)
+        (2.0 - lead / (0.5 * params.max_lead * cycle.radius)).clamp(0.0, 1.0)
     }
 
     /// One step at `robot`, bound for `target`, with the virtual target at `reference`: the
