@@ -10,8 +10,9 @@ use serde::{Deserialize, Serialize};
 pub struct SensingParams {
     /// Largest gap between the robot's body and an obstacle's that the robot senses \[m\];
     /// `None` (default) senses every obstacle of the map, as the paper does. Action
-    /// selection, urgency and boundary escape see only sensed obstacles (the safety filter
-    /// and the global planner are unchanged).
+    /// selection, urgency and boundary escape see only sensed obstacles; an obstacle already
+    /// avoided under `keep_active` is kept while annoying, and the cluster labels come from
+    /// the map (the safety filter and the global planner are unchanged).
     pub range: Option<Real>,
 }
 
