@@ -608,12 +608,13 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
     let tick = || bar.inc(1);
     let rows = pool.install(|| run_ablation(&spec, maps, &rungs, &tick));
     bar.finish_and_clear();
+    let from_files = batch_maps.set.is_some();
     if args.json {
         let output = AblationOutput {
             maps: count,
             seed: args.set.seed,
-            obstacles: if batch_maps.set.is_some() { 0 } else { args.set.obstacles },
-            density: if batch_maps.set.is_some() { "map-set" } else { spec.clutter.density.label() },
+            obstacles: if from_files { 0 } else { args.set.obstacles },
+            density: if from_files { "map-set" } else { spec.clutter.density.label() },
             selection: config.selection.rule.label(),
             guidance: config.guidance.mode.label(),
             rows: &rows,
@@ -622,14 +623,15 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
     } else if args.markdown {
         emit(&to_markdown(&rows))?;
     } else {
-        let maps = match &batch_maps.set {
-            Some(_) => format!("{count} maps from files"),
-            None => format!(
+        let maps = if from_files {
+            format!("{count} maps from files")
+        } else {
+            format!(
                 "{count} {} maps, {} obstacles, seed {}",
                 spec.clutter.density.label(),
                 args.set.obstacles,
                 args.set.seed
-            ),
+            )
         };
         let mut text =
             format!("ablation: {maps}, {}, guidance {}\n", config.selection.rule.label(), config.guidance.mode.label());

@@ -134,13 +134,8 @@ where
         self.map
     }
 
-    /// How the run ended, once [`ClosedLoop::command`] has returned `None`.
-    pub fn outcome(&self) -> Option<Outcome> {
-        self.outcome
-    }
-
     /// The wheel command to send the plant for the next step, or `None` when the run has
-    /// ended (see [`ClosedLoop::outcome`]). Each command is followed by one
+    /// ended (its outcome is in [`ClosedLoop::finish`]'s result). Each command is followed by one
     /// [`ClosedLoop::advance`] once the plant has stepped.
     pub fn command(&mut self) -> Option<WheelSpeeds> {
         debug_assert!(self.pending.is_none(), "a command is followed by `advance` before the next");
