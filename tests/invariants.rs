@@ -129,3 +129,100 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(crate::common::proptest_config(48))]
+
+    /// The urgency scan finds exactly the obstacle (and depth) the grid finds.
+    #[test]
+    fn urgency_scan_equals_the_grid(seed in 0u64..1000, n in prop_oneof![Just(10usize), Just(30), Just(100)]) {
+        let config = Config::default();
+        let map = hybridnav::experiments::bench::fixtures::scene(n, seed);
+        let set = ObstacleSet::for_map(&map, &config);
+        let mut urgent = 0;
+        for p in hybridnav::experiments::bench::fixtures::probe_poses(&map, 200, seed) {
+            let heading = hybridnav::math::Vec2::new(p.heading.cos(), p.heading.sin());
+            let grid = set.deepest_urgent_by_grid(p.position(), heading);
+            let scan = set.deepest_urgent_by_scan(p.position(), heading);
+            prop_assert_eq!(grid, scan, "at {:?}", p);
+            urgent += usize::from(scan.is_some());
+        }
+        prop_assert!(urgent > 0 || n == 10, "no probe was urgent: the test tests nothing");
+    }
+
+    /// The certificate's tracked nearest obstacle gives, at every step of a drive that grazes
+    /// and enters obstacles, exactly the clearance a fresh query gives.
+    #[test]
+    fn tracked_clearance_equals_a_fresh_query(seed in 0u64..1000, n in prop_oneof![Just(10usize), Just(30)]) {
+        use hybridnav::math::Vec2;
+        use hybridnav::sim::certificate::Certificate;
+        let rr = Config::default().robot.body_radius;
+        let map = hybridnav::experiments::bench::fixtures::scene(n, seed);
+        let mut p = map.start.position();
+        let mut certificate = Certificate::new(&map.obstacles, rr, 0.01, p);
+        let mut near = 0;
+        for (leg, o) in map.obstacles.iter().cycle().skip(seed as usize % n).take(6).enumerate() {
+            // Head for an obstacle's centre (into it), 1.5 mm a step, then on to the next.
+            for k in 0..300 {
+                let to = o.centre() - p;
+                let wobble = Vec2::new(-to.y, to.x) * (0.3 * ((k + leg) as f64 * 0.1).sin());
+                let step = (to + wobble).normalize() * 0.0015;
+                p += step;
+                let t = (leg * 300 + k + 1) as f64 * 0.01;
+                let _ = certificate.observe(t, p);
+                let fresh = certificate.clearance_at(p).0;
+                prop_assert_eq!(certificate.last_clearance().to_bits(), fresh.to_bits(), "at {:?}", p);
+                near += usize::from(fresh < 0.02);
+                if to.norm() < 0.002 {
+                    break;
+                }
+            }
+        }
+        prop_assert!(near > 0, "the drive never came near an obstacle");
+    }
+}
+
+/// A result without its wall-clock fields.
+fn deterministic(mut r: hybridnav::sim::episode::EpisodeResult) -> hybridnav::sim::episode::EpisodeResult {
+    r.controller_step_ns = 0.0;
+    r.planning_ms = 0.0;
+    r.wall_ms = 0.0;
+    r
+}
+
+/// The selection watch changes nothing: episodes under both presets, both selection rules,
+/// guidance (a moving aim) and a sensing range end bit for bit as with every obstacle tested
+/// every step, and the watch was in use.
+#[test]
+fn the_selection_watch_changes_no_result() {
+    use hybridnav::guidance::GuidanceMode;
+    use hybridnav::paper::action_selection::SelectionRule;
+    use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
+    use hybridnav::sim::episode::{RunSettings, run_with};
+    let default = Config::default();
+    let mut standard = default.clone();
+    standard.selection.rule = SelectionRule::Standard;
+    let mut guided = default.clone();
+    guided.guidance.mode = GuidanceMode::Roadmap;
+    let mut sensing = default.clone();
+    sensing.sensing.range = Some(0.15);
+    let paper = Config::preset(hybridnav::Preset::Paper);
+    let mut watched = 0;
+    for config in [default, standard, guided, sensing, paper] {
+        let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
+        for (density, obstacles) in [(Density::Sparse, 20), (Density::Dense, 30)] {
+            let spec = ClutterSpec::new(obstacles, density, &config);
+            for seed in 0..6 {
+                let map = generate(seed, &spec).expect("a map");
+                let mut with = HybridController::new(&config, ControllerKind::Hybrid);
+                let mut without = HybridController::new(&config, ControllerKind::Hybrid).without_selection_watch();
+                let a = run_with(&map, &settings, &mut with, |_| {});
+                let b = run_with(&map, &settings, &mut without, |_| {});
+                assert_eq!(deterministic(a), deterministic(b), "{density:?} seed {seed}");
+                assert!(without.selection_watch().is_none());
+                watched += usize::from(with.selection_watch().is_some());
+            }
+        }
+    }
+    assert!(watched > 40, "the watch was seldom in use at the end of a run ({watched} of 60): the test tests little");
+}

@@ -7,6 +7,7 @@ mod obstacle_set;
 mod pid_tracker;
 mod sensing;
 mod spatial_grid;
+mod watch;
 
 pub use clusters::overlap_components;
 pub use interface::Controller;
@@ -14,6 +15,7 @@ pub use obstacle_set::ObstacleSet;
 pub use pid_tracker::{PidParams, PidState, Tracker, TrackingParams, pid_law};
 pub use sensing::SensingParams;
 pub use spatial_grid::SpatialGrid;
+pub use watch::{SelectionWatch, WATCH_CAPACITY, WATCH_REACH};
 
 use crate::config::Config;
 use crate::extensions::{ClusterLatch, Extensions, FollowStep, Following, GateState, LagModel, Progress};
@@ -24,7 +26,7 @@ use crate::paper::fuzzy::FuzzyParams;
 pub use crate::paper::hybrid::Mode;
 use crate::paper::limit_cycle::{Direction, LimitCycle, LimitCycleParams, choose_direction};
 use crate::paper::robot::WheelSpeeds;
-use crate::paper::sliding_mode::{SlidingModeParams, TrackingError, sliding_mode_law};
+use crate::paper::sliding_mode::{SlidingModeParams, TrackingError, sliding_mode_step};
 use serde::{Deserialize, Serialize};
 
 /// Which controller drives.
@@ -129,6 +131,10 @@ pub struct HybridController {
     escape_progress: Progress,
     walked: Real,
     left_at: Real,
+    /// The obstacles selection tests while no other can be annoying ([`SelectionWatch`]),
+    /// when `watching`.
+    watch: Option<SelectionWatch>,
+    watching: bool,
 }
 
 impl HybridController {
@@ -157,7 +163,17 @@ impl HybridController {
             escape_progress: Progress::default(),
             walked: 0.0,
             left_at: Real::INFINITY,
+            watch: None,
+            watching: true,
         }
+    }
+
+    /// The controller whose action selection tests every obstacle every step, without a
+    /// [`SelectionWatch`]: the reference the watch is tested against (the same results, bit
+    /// for bit).
+    pub fn without_selection_watch(mut self) -> Self {
+        self.watching = false;
+        self
     }
 
     /// The attraction controller.
@@ -175,6 +191,11 @@ impl HybridController {
         self.following.as_ref()
     }
 
+    /// The selection watch in use, if any.
+    pub fn selection_watch(&self) -> Option<&SelectionWatch> {
+        self.watch.as_ref()
+    }
+
     /// The cluster and direction latched by direction inheritance, if any.
     pub fn latched(&self) -> Option<(u32, Direction)> {
         self.latch.get()
@@ -189,6 +210,7 @@ impl HybridController {
         self.escape_progress = Progress::default();
         self.walked = 0.0;
         self.left_at = Real::INFINITY;
+        self.watch = None;
         if let Some(model) = self.actuators.as_mut() {
             model.reset();
         }
@@ -213,9 +235,10 @@ impl HybridController {
         if self.kind == ControllerKind::Fuzzy {
             return self.behaviour_step(pose, target, dt);
         }
-        let heading = Vec2::new(pose.heading.cos(), pose.heading.sin());
+        let (sin, cos) = pose.heading.sin_cos();
+        let heading = Vec2::new(cos, sin);
         self.update_selection(pose.position(), heading, target, obstacles, dt);
-        let mut output = self.behaviour_step(pose, target, dt);
+        let mut output = self.behave(pose, Some((sin, cos)), target, dt);
         if let Some(filter) = obstacles.safety_filter() {
             let actual = self.actuators.map_or((0.0, 0.0), |m| m.actual());
             output.wheels = filter.apply(pose.position(), heading, output.wheels, actual);
@@ -229,6 +252,13 @@ impl HybridController {
     /// The active behaviour's command (attraction, or limit cycle + sliding mode), without
     /// action selection or the safety filter: what one avoidance step costs.
     pub fn behaviour_step(&mut self, pose: Pose, target: Vec2, dt: Real) -> ControlOutput {
+        self.behave(pose, None, target, dt)
+    }
+
+    /// [`HybridController::behaviour_step`] with the heading's (sin, cos) when the caller has
+    /// them (computed here otherwise).
+    #[inline]
+    fn behave(&mut self, pose: Pose, heading_trig: Option<(Real, Real)>, target: Vec2, dt: Real) -> ControlOutput {
         let x = &self.extensions;
         match self.avoidance.as_mut() {
             None => {
@@ -244,12 +274,16 @@ impl HybridController {
             }
             Some(active) => {
                 let reference = active.cycle.reference(active.virtual_target);
-                let error = TrackingError::new(pose, active.virtual_target, reference.heading);
+                let trig = heading_trig.unwrap_or_else(|| pose.heading.sin_cos());
+                let error = TrackingError::with_heading_trig(pose, trig, active.virtual_target, reference.heading);
                 let (gate, reference) = x.alignment_gate.apply(&mut active.gate, error.alpha_e, reference, dt);
                 let kappa = x.dimensionless_surface.kappa(&active.cycle);
-                let (v, w) = match self.tracking.tracker {
-                    Tracker::Smc => sliding_mode_law(error, &reference, &self.gains, kappa),
-                    Tracker::Pid => pid_law(error, &reference, &self.tracking.pid, &mut active.pid, dt),
+                let (v, w, surfaces) = match self.tracking.tracker {
+                    Tracker::Smc => sliding_mode_step(error, &reference, &self.gains, kappa),
+                    Tracker::Pid => {
+                        let (v, w) = pid_law(error, &reference, &self.tracking.pid, &mut active.pid, dt);
+                        (v, w, crate::paper::sliding_mode::surfaces(error, &reference, kappa))
+                    }
                 };
                 let pace = if self.following.is_some() {
                     Following::pace(&x.boundary_escape, &active.cycle, pose.position(), active.virtual_target)
@@ -263,7 +297,7 @@ impl HybridController {
                     obstacle: Some(active.obstacle),
                     direction: Some(active.cycle.direction),
                     tracking: Some(error),
-                    surfaces: Some(crate::paper::sliding_mode::surfaces(error, &reference, kappa)),
+                    surfaces: Some(surfaces),
                 }
             }
         }
@@ -278,7 +312,13 @@ impl HybridController {
             return;
         }
         let active = self.avoidance.map(|a| a.obstacle);
-        let chosen = obstacles.select(self.rule, robot, heading, target, active);
+        if self.watching && !self.watch.is_some_and(|w| w.holds(robot, target)) {
+            self.watch = SelectionWatch::start(obstacles, self.rule, robot, target);
+        }
+        let chosen = match &self.watch {
+            Some(watch) => obstacles.select_among(self.rule, (robot, heading), target, active, watch.watched()),
+            None => obstacles.select(self.rule, robot, heading, target, active),
+        };
         let escape = &self.extensions.boundary_escape;
         if let Some(chosen) = chosen
             && escape.enabled

@@ -88,6 +88,11 @@ impl ObstacleSet {
         self.sensed_gap.is_infinite() || (o.centre() - robot).norm() - o.radius <= self.sensed_gap
     }
 
+    /// ξ, the `standard` rule's detection margin.
+    pub fn detection_margin(&self) -> Real {
+        self.detection_margin
+    }
+
     /// Number of obstacles.
     pub fn len(&self) -> usize {
         self.obstacles.len()
@@ -130,7 +135,39 @@ impl ObstacleSet {
         target: Vec2,
         active: Option<usize>,
     ) -> Option<Annoyance> {
-        let urgent = self.urgency.as_ref().and_then(|_| self.deepest_urgent(robot, heading));
+        self.select_within(rule, robot, heading, target, active, None)
+    }
+
+    /// [`ObstacleSet::select`] when no obstacle but `candidates` (increasing indices) can be
+    /// annoying or urgent ([`super::SelectionWatch`]): the same answer, testing only them.
+    pub fn select_among(
+        &self,
+        rule: SelectionRule,
+        (robot, heading): (Vec2, Vec2),
+        target: Vec2,
+        active: Option<usize>,
+        candidates: &[u32],
+    ) -> Option<Annoyance> {
+        self.select_within(rule, robot, heading, target, active, Some(candidates))
+    }
+
+    fn select_within(
+        &self,
+        rule: SelectionRule,
+        robot: Vec2,
+        heading: Vec2,
+        target: Vec2,
+        active: Option<usize>,
+        among: Option<&[u32]>,
+    ) -> Option<Annoyance> {
+        let urgent = self.urgency.as_ref().and_then(|_| match among {
+            None => self.deepest_urgent(robot, heading),
+            Some(candidates) => {
+                let mut best = None;
+                candidates.iter().for_each(|&i| self.consider_urgent(robot, heading, i as usize, &mut best));
+                best
+            }
+        });
         if self.keep_active
             && let Some(a) = active
         {
@@ -146,7 +183,14 @@ impl ObstacleSet {
                 });
             }
         }
-        urgent.map(|(u, _)| self.annoyance_of(u, robot)).or_else(|| self.select_by_rule(rule, robot, target))
+        urgent.map(|(u, _)| self.annoyance_of(u, robot)).or_else(|| match among {
+            None => self.select_by_rule(rule, robot, target),
+            Some(candidates) => {
+                let mut best = None;
+                candidates.iter().for_each(|&i| self.consider(rule, robot, target, i as usize, &mut best));
+                best
+            }
+        })
     }
 
     fn annoyance_of(&self, index: usize, robot: Vec2) -> Annoyance {
@@ -154,19 +198,45 @@ impl ObstacleSet {
     }
 
     /// The obstacle whose convergence circle the robot is deepest inside while moving towards
-    /// its centre, with that depth.
-    fn deepest_urgent(&self, robot: Vec2, heading: Vec2) -> Option<(usize, Real)> {
+    /// its centre, with that depth (ties: the lower index); by a scan for up to `SCAN_LIMIT`
+    /// obstacles, through the grid for more. Both give the same obstacle.
+    pub fn deepest_urgent(&self, robot: Vec2, heading: Vec2) -> Option<(usize, Real)> {
+        if self.obstacles.len() > SCAN_LIMIT {
+            self.deepest_urgent_by_grid(robot, heading)
+        } else {
+            self.deepest_urgent_by_scan(robot, heading)
+        }
+    }
+
+    /// [`ObstacleSet::deepest_urgent`] through the grid.
+    pub fn deepest_urgent_by_grid(&self, robot: Vec2, heading: Vec2) -> Option<(usize, Real)> {
         let mut best: Option<(usize, Real)> = None;
-        self.grid.for_each_near(robot, |i| {
-            let centre = self.obstacles[i].centre();
-            if self.senses(robot, i)
-                && let Some(depth) = urgent_depth(robot, heading, centre, self.convergence_radii[i])
-                && best.is_none_or(|(_, d)| depth < d)
-            {
-                best = Some((i, depth));
-            }
-        });
+        self.grid.for_each_near(robot, |i| self.consider_urgent(robot, heading, i, &mut best));
         best
+    }
+
+    /// [`ObstacleSet::deepest_urgent`] by testing every obstacle, in index order; those
+    /// behind the robot or clearly outside their circle cost no square root.
+    pub fn deepest_urgent_by_scan(&self, robot: Vec2, heading: Vec2) -> Option<(usize, Real)> {
+        let mut best: Option<(usize, Real)> = None;
+        for (i, (o, &rc)) in self.obstacles.iter().zip(&self.convergence_radii).enumerate() {
+            let rel = o.centre() - robot;
+            // A relative slack far above rounding: a skipped obstacle is outside its circle.
+            if rel.dot(&heading) > 0.0 && rel.norm_squared() < rc * rc * (1.0 + 1e-9) {
+                self.consider_urgent(robot, heading, i, &mut best);
+            }
+        }
+        best
+    }
+
+    #[inline]
+    fn consider_urgent(&self, robot: Vec2, heading: Vec2, i: usize, best: &mut Option<(usize, Real)>) {
+        if self.senses(robot, i)
+            && let Some(depth) = urgent_depth(robot, heading, self.obstacles[i].centre(), self.convergence_radii[i])
+            && best.is_none_or(|(b, d)| depth < d || (depth == d && i < b))
+        {
+            *best = Some((i, depth));
+        }
     }
 
     fn consider(&self, rule: SelectionRule, robot: Vec2, target: Vec2, i: usize, best: &mut Option<Annoyance>) {

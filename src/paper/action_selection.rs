@@ -121,7 +121,13 @@ pub fn nearest_annoying(
     detection_margin: Real,
 ) -> Option<Annoyance> {
     let mut best: Option<Annoyance> = None;
+    let seg = target - robot;
     for (index, (centre, rc)) in obstacles.into_iter().enumerate() {
+        // Only an obstacle ahead of the robot (t* > 0) can be annoying: skip the rest before
+        // dividing. The same test as `annoyance`'s, sign first.
+        if (centre - robot).dot(&seg) <= 0.0 {
+            continue;
+        }
         if let Some((along, distance)) = annoyance(rule, robot, target, centre, rc, detection_margin)
             && best.is_none_or(|b| along < b.along)
         {

@@ -59,7 +59,17 @@ impl TrackingError {
     /// eq. (13): the reference (xr, yr, αr) seen from the robot pose.
     #[inline]
     pub fn new(pose: Pose, reference_position: Vec2, reference_heading: Real) -> Self {
-        let (s, c) = pose.heading.sin_cos();
+        Self::with_heading_trig(pose, pose.heading.sin_cos(), reference_position, reference_heading)
+    }
+
+    /// [`TrackingError::new`] with the heading's (sin, cos) already at hand.
+    #[inline]
+    pub fn with_heading_trig(
+        pose: Pose,
+        (s, c): (Real, Real),
+        reference_position: Vec2,
+        reference_heading: Real,
+    ) -> Self {
         let dx = reference_position.x - pose.x;
         let dy = reference_position.y - pose.y;
         Self { x_e: c * dx + s * dy, y_e: -s * dx + c * dy, alpha_e: wrap_angle(reference_heading - pose.heading) }
@@ -87,6 +97,18 @@ pub fn sat(s: Real, phi: Real) -> Real {
 /// eq. (20) with the −xe·w term of eq. (16) that eq. (21) drops.
 #[inline]
 pub fn sliding_mode_law(e: TrackingError, r: &Reference, gains: &SlidingModeParams, kappa: Real) -> (Real, Real) {
+    let (v, w, _) = sliding_mode_step(e, r, gains, kappa);
+    (v, w)
+}
+
+/// [`sliding_mode_law`] with the surfaces (s1, s2) it drove, as [`surfaces`] gives them.
+#[inline]
+pub fn sliding_mode_step(
+    e: TrackingError,
+    r: &Reference,
+    gains: &SlidingModeParams,
+    kappa: Real,
+) -> (Real, Real, (Real, Real)) {
     let vr = r.speed;
     let vy = kappa * vr * e.y_e;
     let gamma = vy.atan();
@@ -100,7 +122,7 @@ pub fn sliding_mode_law(e: TrackingError, r: &Reference, gains: &SlidingModePara
         w /= 1.0 + e.x_e * dgamma_dye;
     }
     let v = e.y_e * w + vr * e.alpha_e.cos() + gains.k1 * sat(s1, gains.phi1);
-    (v, w)
+    (v, w, (s1, s2))
 }
 
 /// The time derivative of the error under unicycle control (v, w), eq. (16):

@@ -64,6 +64,10 @@ pub struct CertificateReport {
     pub contact: Option<Contact>,
 }
 
+/// Up to this many obstacles, [`Certificate::clearance_at`] scans them: a scan of 20 costs
+/// less than the BVH's best-first search (measured in `hybridnav bench`).
+pub const SCAN_LIMIT: usize = 64;
+
 /// The per-step certificate for one map: a parry BVH over the obstacles plus the running
 /// minimum. Allocation-free after [`Certificate::new`].
 pub struct Certificate {
@@ -73,7 +77,31 @@ pub struct Certificate {
     safety_margin: Real,
     max_obstacle_radius: Real,
     prev: (Real, Vec2, Real),
+    nearest: Nearest,
     report: CertificateReport,
+}
+
+/// The obstacle nearest the robot at the last scan, with the gap to the second nearest and
+/// the robot's travel since: while twice the travel stays below the gap, clearance being
+/// 1-Lipschitz in the robot's centre, no other obstacle can have come nearer.
+#[derive(Debug, Clone, Copy)]
+struct Nearest {
+    index: usize,
+    gap: Real,
+    travel: Real,
+}
+
+impl Nearest {
+    /// No scan to rely on.
+    const NONE: Self = Self { index: 0, gap: Real::NEG_INFINITY, travel: 0.0 };
+
+    /// Whether `index` is still the nearest after moving `step` more.
+    #[inline]
+    fn holds_after(&mut self, step: Real) -> bool {
+        self.travel += step;
+        // Rounding of the scanned separations is far below the absolute slack.
+        2.0 * self.travel + 1e-12 < self.gap
+    }
 }
 
 impl Certificate {
@@ -93,6 +121,7 @@ impl Certificate {
             safety_margin,
             max_obstacle_radius: obstacles.iter().map(|o| o.radius).fold(0.0, Real::max),
             prev: (0.0, start, Real::INFINITY),
+            nearest: Nearest::NONE,
             report: CertificateReport {
                 verdict: Verdict::Clear,
                 min_clearance: Real::INFINITY,
@@ -102,7 +131,7 @@ impl Certificate {
                 contact: None,
             },
         };
-        let (c0, i0) = certificate.clearance_at(start);
+        let (c0, i0) = certificate.clearance_tracked(start, Real::INFINITY);
         certificate.prev.2 = c0;
         certificate.record_min(c0, 0.0, i0);
         certificate
@@ -113,22 +142,77 @@ impl Certificate {
     /// parry's contact query.
     pub fn clearance_to(&self, p: Vec2, index: usize) -> Real {
         let o = &self.obstacles[index];
+        if let Some(separation) = separation(p, self.body_radius, o) {
+            return separation;
+        }
         let robot = Ball::new(self.body_radius);
         let obstacle = Ball::new(o.radius);
         let pos1 = GlamPose::from_translation(to_glam(p));
         let pos2 = GlamPose::from_translation(to_glam(o.centre()));
-        let separation = query::distance(&pos1, &robot, &pos2, &obstacle).map_or(Real::NAN, |d| d.distance);
-        if separation > 0.0 {
-            return separation;
-        }
         match query::contact(&pos1, &robot, &pos2, &obstacle, 0.0) {
             Ok(Some(contact)) => contact.dist.min(0.0),
             _ => 0.0,
         }
     }
 
-    /// The smallest clearance at `p` and its obstacle, by best-first search of the BVH.
+    /// The smallest clearance at `p` and its obstacle (ties: the lower index): by a scan of
+    /// parry's ball–ball distance up to [`SCAN_LIMIT`] obstacles, by best-first search of the
+    /// BVH above, or where the robot overlaps an obstacle (the penetration depth is parry's
+    /// contact query).
     pub fn clearance_at(&self, p: Vec2) -> (Real, Option<usize>) {
+        if self.obstacles.len() <= SCAN_LIMIT
+            && let Some((best, index, _)) = self.separation_scan(p)
+        {
+            return (best, index);
+        }
+        self.clearance_by_bvh(p)
+    }
+
+    /// [`Certificate::clearance_at`] for the robot moved `step` from where it was last
+    /// measured: the same answer, from one distance while the last scan's nearest obstacle
+    /// provably stays nearest, else a scan (which renews [`Nearest`]).
+    fn clearance_tracked(&mut self, p: Vec2, step: Real) -> (Real, Option<usize>) {
+        if self.nearest.holds_after(step) {
+            let index = self.nearest.index;
+            return (self.clearance_to(p, index), Some(index));
+        }
+        self.nearest = Nearest::NONE;
+        if self.obstacles.len() <= SCAN_LIMIT
+            && let Some((best, index, second)) = self.separation_scan(p)
+        {
+            if let Some(index) = index {
+                self.nearest = Nearest { index, gap: second - best, travel: 0.0 };
+            }
+            return (best, index);
+        }
+        self.clearance_by_bvh(p)
+    }
+
+    /// The smallest separation at `p` and its obstacle, and the second smallest, when the
+    /// robot overlaps no obstacle (parry's ball–ball distance); `None` when it overlaps one.
+    /// parry is asked only about an obstacle whose centre could beat the second best so far.
+    #[inline]
+    fn separation_scan(&self, p: Vec2) -> Option<(Real, Option<usize>, Real)> {
+        let rr = self.body_radius;
+        let (mut best, mut best_index, mut second) = (Real::INFINITY, None, Real::INFINITY);
+        for (i, o) in self.obstacles.iter().enumerate() {
+            // A relative slack far above rounding: a skipped obstacle is apart and farther.
+            let reach = (second + rr + o.radius) * (1.0 + 1e-9);
+            if (o.centre() - p).norm_squared() >= reach * reach {
+                continue;
+            }
+            let separation = separation(p, rr, o)?;
+            if separation < best {
+                (second, best, best_index) = (best, separation, Some(i));
+            } else if separation < second {
+                second = separation;
+            }
+        }
+        Some((best, best_index, second))
+    }
+
+    /// [`Certificate::clearance_at`] by best-first search of the BVH.
+    fn clearance_by_bvh(&self, p: Vec2) -> (Real, Option<usize>) {
         let point = to_glam(p);
         let rr = self.body_radius;
         let deepest = rr + self.max_obstacle_radius;
@@ -174,9 +258,10 @@ impl Certificate {
     /// less `bend` — a lower bound, exact again as `bend` → 0.
     pub fn observe_bent(&mut self, t1: Real, p1: Vec2, bend: Real) -> Real {
         let (t0, p0, c0) = self.prev;
-        let (c1, i1) = self.clearance_at(p1);
+        let chord = (p1 - p0).norm();
+        let (c1, i1) = self.clearance_tracked(p1, chord);
         self.prev = (t1, p1, c1);
-        let travel = (p1 - p0).norm() + 2.0 * bend;
+        let travel = chord + 2.0 * bend;
         let bound = 0.5 * (c0 + c1 - travel);
         let threshold = self.safety_margin.max(self.report.min_clearance);
         if bound >= threshold {
@@ -249,6 +334,12 @@ impl Certificate {
         }
     }
 
+    /// The clearance at the last point observed (exact, as [`Certificate::clearance_at`]
+    /// gives it there).
+    pub fn last_clearance(&self) -> Real {
+        self.prev.2
+    }
+
     /// The report so far.
     pub fn report(&self) -> &CertificateReport {
         &self.report
@@ -258,4 +349,14 @@ impl Certificate {
     pub fn safety_margin(&self) -> Real {
         self.safety_margin
     }
+}
+
+/// parry's distance between the robot ball at `p` and obstacle `o` (its ball–ball query,
+/// called directly rather than through the shape dispatcher) when they are apart; `None`
+/// when they touch or overlap.
+#[inline]
+fn separation(p: Vec2, body_radius: Real, o: &Obstacle) -> Option<Real> {
+    let apart =
+        query::details::distance_ball_ball(&Ball::new(body_radius), to_glam(o.centre() - p), &Ball::new(o.radius));
+    (apart > 0.0).then_some(apart)
 }

@@ -136,11 +136,12 @@ impl RobotBody {
 
     /// The wheel model for the next step: applies the bounded impulses towards `wheels`;
     /// whether it changed the body's velocity (false when every correction was below the
-    /// motor resolution).
-    pub fn actuate(&self, world: &mut PhysicsWorld, wheels: WheelSpeeds) -> bool {
+    /// motor resolution). `heading` is the body's, as [`RobotBody::pose`] read it since the
+    /// last step (read once: its `atan2` is a tenth of a batched step's own work).
+    pub fn actuate(&self, world: &mut PhysicsWorld, heading: Real, wheels: WheelSpeeds) -> bool {
         let (v_cmd, w_cmd) = wheels.to_unicycle(self.wheel_base);
         let body = &world.bodies[self.robot];
-        let heading = body.rotation().angle();
+        debug_assert_eq!(heading.to_bits(), body.rotation().angle().to_bits(), "a stale heading");
         let forward = Vec2::new(heading.cos(), heading.sin());
         let lateral = Vec2::new(-forward.y, forward.x);
         let linvel = from_glam(body.linvel());
@@ -202,6 +203,8 @@ pub struct ContactState {
 pub struct RapierPlant {
     world: PhysicsWorld,
     body: RobotBody,
+    /// The body's pose after the last step, read once.
+    pose: Pose,
     actuated: bool,
 }
 
@@ -209,7 +212,8 @@ impl RapierPlant {
     /// A world without gravity holding the robot at `start` and `obstacles` as fixed balls.
     pub fn new(config: &Config, start: Pose, obstacles: &[Obstacle]) -> Self {
         let (world, body) = RobotBody::alone(config, start, obstacles);
-        Self { world, body, actuated: false }
+        let pose = body.pose(&world);
+        Self { world, body, pose, actuated: false }
     }
 
     /// Whether the last step's wheel model changed the body's velocity (false when every
@@ -244,12 +248,13 @@ impl RapierPlant {
 
 impl Plant for RapierPlant {
     fn pose(&self) -> Pose {
-        self.body.pose(&self.world)
+        self.pose
     }
 
     fn step(&mut self, wheels: WheelSpeeds) {
-        self.actuated = self.body.actuate(&mut self.world, wheels);
+        self.actuated = self.body.actuate(&mut self.world, self.pose.heading, wheels);
         self.world.step();
+        self.pose = self.body.pose(&self.world);
     }
 
     fn time_step(&self) -> Real {

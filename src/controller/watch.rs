@@ -1,0 +1,78 @@
+//! The selection watch: action selection tests only the obstacles near (l), for as long as no
+//! other one can have come near, with the same answer.
+//!
+//! NOTE: selection tested every obstacle every step, a tenth of a batched stress step's
+//! instructions, though on a sparse map at most a few obstacles are ever near (l). The
+//! distance D from Cᵢ to the segment (l) is 1-Lipschitz in each end of (l): every point of
+//! (l) moves by a convex mix of the ends' moves. An annoying obstacle has D ≤ Rc (`proposed`)
+//! or Dro ≤ Rc + ξ (`standard`), and an urgent one Dro < Rc, where Dro ≥ D. So with slack
+//! sᵢ = Dᵢ − Rcᵢ − ξ measured once, the obstacles with sᵢ ≤ [`WATCH_REACH`] are the only
+//! ones that can be annoying or urgent while neither end of (l) has moved the smallest sᵢ of
+//! the others. Selection tests them alone, in index order, so it picks what the full test
+//! picks, ties included: results are bit for bit the same (tested, and on every map of the
+//! stress, BARN and robustness runs). Measured effect: the README's performance section.
+
+use super::ObstacleSet;
+use super::obstacle_set::SCAN_LIMIT;
+use crate::math::{Real, Vec2, distance_to_segment};
+use crate::paper::action_selection::SelectionRule;
+
+/// The most obstacles a watch keeps (more near (l) and selection tests them all).
+pub const WATCH_CAPACITY: usize = 16;
+
+/// Obstacles whose slack is at most this \[m\] are watched; the watch holds while (l) moves
+/// less than the others' smallest slack.
+pub const WATCH_REACH: Real = 0.01;
+
+/// The obstacles near (l) where it was measured, and how far its ends may move.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SelectionWatch {
+    robot: Vec2,
+    aim: Vec2,
+    radius_squared: Real,
+    watched: [u32; WATCH_CAPACITY],
+    len: usize,
+}
+
+impl SelectionWatch {
+    /// The watch for the robot at `robot` bound for `aim`; `None` when more than
+    /// [`WATCH_CAPACITY`] obstacles are near (l), or the map is too big to measure each time.
+    pub fn start(obstacles: &ObstacleSet, rule: SelectionRule, robot: Vec2, aim: Vec2) -> Option<Self> {
+        if obstacles.len() > SCAN_LIMIT {
+            return None;
+        }
+        let margin = match rule {
+            SelectionRule::Proposed => 0.0,
+            SelectionRule::Standard => obstacles.detection_margin().max(0.0),
+        };
+        let (mut watched, mut len, mut radius) = ([0; WATCH_CAPACITY], 0, Real::INFINITY);
+        for (i, o) in obstacles.obstacles().iter().enumerate() {
+            let slack = distance_to_segment(o.centre(), robot, aim) - obstacles.convergence_radius(i) - margin;
+            if slack > WATCH_REACH {
+                radius = radius.min(slack);
+            } else if len < WATCH_CAPACITY {
+                watched[len] = i as u32;
+                len += 1;
+            } else {
+                return None;
+            }
+        }
+        // Relative and absolute slack far above the rounding of D.
+        let radius = radius * (1.0 - 1e-9) - 1e-12;
+        Some(Self { robot, aim, radius_squared: radius * radius, watched, len })
+    }
+
+    /// Whether the watched obstacles are still the only candidates for the robot at `robot`
+    /// bound for `aim`.
+    #[inline]
+    pub fn holds(&self, robot: Vec2, aim: Vec2) -> bool {
+        (robot - self.robot).norm_squared() < self.radius_squared
+            && (aim - self.aim).norm_squared() < self.radius_squared
+    }
+
+    /// The watched obstacles, in increasing index order.
+    #[inline]
+    pub fn watched(&self) -> &[u32] {
+        &self.watched[..self.len]
+    }
+}
