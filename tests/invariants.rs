@@ -190,7 +190,7 @@ fn deterministic(mut r: hybridnav::sim::episode::EpisodeResult) -> hybridnav::si
     r
 }
 
-/// The selection watch changes nothing: episodes under both presets, both selection rules,
+/// The selection and filter watches change nothing: episodes under both presets, both selection rules,
 /// guidance (a moving aim) and a sensing range end bit for bit as with every obstacle tested
 /// every step, and the watch was in use.
 #[test]
@@ -215,7 +215,7 @@ fn the_selection_watch_changes_no_result() {
             for seed in 0..6 {
                 let map = generate(seed, &spec).expect("a map");
                 let mut with = HybridController::new(&config, ControllerKind::Hybrid);
-                let mut without = HybridController::new(&config, ControllerKind::Hybrid).without_selection_watch();
+                let mut without = HybridController::new(&config, ControllerKind::Hybrid).without_watches();
                 let a = run_with(&map, &settings, &mut with, |_| {});
                 let b = run_with(&map, &settings, &mut without, |_| {});
                 assert_eq!(deterministic(a), deterministic(b), "{density:?} seed {seed}");

@@ -40,6 +40,20 @@ pub trait Controller {
     /// time until the next step \[s\]. Must not allocate.
     fn step(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) -> ControlOutput;
 
+    /// [`Controller::step`] with `pose.heading.sin_cos()` at hand (the episode loop shares it
+    /// with the wheel model).
+    fn step_facing(
+        &mut self,
+        pose: Pose,
+        heading_trig: (Real, Real),
+        target: Vec2,
+        obstacles: &ObstacleSet,
+        dt: Real,
+    ) -> ControlOutput {
+        let _ = heading_trig;
+        self.step(pose, target, obstacles, dt)
+    }
+
     /// Forgets every state of the last episode.
     fn reset(&mut self);
 

@@ -11,11 +11,11 @@ mod watch;
 
 pub use clusters::overlap_components;
 pub use interface::Controller;
-pub use obstacle_set::ObstacleSet;
+pub use obstacle_set::{ObstacleSet, SCAN_LIMIT};
 pub use pid_tracker::{PidParams, PidState, Tracker, TrackingParams, pid_law};
 pub use sensing::SensingParams;
 pub use spatial_grid::SpatialGrid;
-pub use watch::{SelectionWatch, WATCH_CAPACITY, WATCH_REACH};
+pub use watch::{FilterWatch, SelectionWatch, WATCH_CAPACITY, WATCH_REACH};
 
 use crate::config::Config;
 use crate::extensions::{ClusterLatch, Extensions, FollowStep, Following, GateState, LagModel, Progress};
@@ -64,6 +64,17 @@ impl ControllerKind {
 impl Controller for HybridController {
     fn step(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) -> ControlOutput {
         HybridController::step(self, pose, target, obstacles, dt)
+    }
+
+    fn step_facing(
+        &mut self,
+        pose: Pose,
+        heading_trig: (Real, Real),
+        target: Vec2,
+        obstacles: &ObstacleSet,
+        dt: Real,
+    ) -> ControlOutput {
+        self.step_with_heading_trig(pose, heading_trig, target, obstacles, dt)
     }
 
     fn reset(&mut self) {
@@ -132,8 +143,9 @@ pub struct HybridController {
     walked: Real,
     left_at: Real,
     /// The obstacles selection tests while no other can be annoying ([`SelectionWatch`]),
-    /// when `watching`.
+    /// and where the safety filter changes nothing ([`FilterWatch`]), when `watching`.
     watch: Option<SelectionWatch>,
+    filter_watch: Option<FilterWatch>,
     watching: bool,
 }
 
@@ -164,14 +176,15 @@ impl HybridController {
             walked: 0.0,
             left_at: Real::INFINITY,
             watch: None,
+            filter_watch: None,
             watching: true,
         }
     }
 
-    /// The controller whose action selection tests every obstacle every step, without a
-    /// [`SelectionWatch`]: the reference the watch is tested against (the same results, bit
-    /// for bit).
-    pub fn without_selection_watch(mut self) -> Self {
+    /// The controller whose action selection tests every obstacle, and whose safety filter
+    /// runs, every step, without the [`SelectionWatch`] and [`FilterWatch`]: the reference the
+    /// watches are tested against (the same results, bit for bit).
+    pub fn without_watches(mut self) -> Self {
         self.watching = false;
         self
     }
@@ -211,6 +224,7 @@ impl HybridController {
         self.walked = 0.0;
         self.left_at = Real::INFINITY;
         self.watch = None;
+        self.filter_watch = None;
         if let Some(model) = self.actuators.as_mut() {
             model.reset();
         }
@@ -235,13 +249,31 @@ impl HybridController {
         if self.kind == ControllerKind::Fuzzy {
             return self.behaviour_step(pose, target, dt);
         }
-        let (sin, cos) = pose.heading.sin_cos();
+        self.step_with_heading_trig(pose, pose.heading.sin_cos(), target, obstacles, dt)
+    }
+
+    /// [`HybridController::step`] with `pose.heading.sin_cos()` given.
+    pub fn step_with_heading_trig(
+        &mut self,
+        pose: Pose,
+        (sin, cos): (Real, Real),
+        target: Vec2,
+        obstacles: &ObstacleSet,
+        dt: Real,
+    ) -> ControlOutput {
+        if self.kind == ControllerKind::Fuzzy {
+            return self.behaviour_step(pose, target, dt);
+        }
         let heading = Vec2::new(cos, sin);
         self.update_selection(pose.position(), heading, target, obstacles, dt);
         let mut output = self.behave(pose, Some((sin, cos)), target, dt);
         if let Some(filter) = obstacles.safety_filter() {
             let actual = self.actuators.map_or((0.0, 0.0), |m| m.actual());
-            output.wheels = filter.apply(pose.position(), heading, output.wheels, actual);
+            output.wheels = if self.watching {
+                FilterWatch::apply(&mut self.filter_watch, filter, (pose.position(), heading), output.wheels, actual)
+            } else {
+                filter.apply(pose.position(), heading, output.wheels, actual)
+            };
         }
         if let Some(model) = self.actuators.as_mut() {
             model.advance(output.wheels.to_unicycle(self.wheel_base), dt);

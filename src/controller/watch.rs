@@ -1,5 +1,5 @@
-//! The selection watch: action selection tests only the obstacles near (l), for as long as no
-//! other one can have come near, with the same answer.
+//! Watches: action selection tests only the obstacles near (l), and the safety filter is
+//! not evaluated, for as long as no other obstacle can have come near, with the same answer.
 //!
 //! NOTE: selection tested every obstacle every step, a tenth of a batched stress step's
 //! instructions, though on a sparse map at most a few obstacles are ever near (l). The
@@ -11,10 +11,17 @@
 //! the others. Selection tests them alone, in index order, so it picks what the full test
 //! picks, ties included: results are bit for bit the same (tested, and on every map of the
 //! stress, BARN and robustness runs). Measured effect: the README's performance section.
+//!
+//! The safety filter's watch is the same idea: where every clearance is large enough for the
+//! speed commanded, no barrier binds ([`SafetyFilter::leaves_unchanged`]), and the filter,
+//! which measured the obstacles around the robot every step (a quarter of a sparse stress
+//! step's controller work), is skipped; its last measurement bounds the clearances since.
 
 use super::ObstacleSet;
 use super::obstacle_set::SCAN_LIMIT;
+use crate::extensions::SafetyFilter;
 use crate::math::{Real, Vec2, distance_to_segment};
+use crate::paper::robot::WheelSpeeds;
 use crate::paper::action_selection::SelectionRule;
 
 /// The most obstacles a watch keeps (more near (l) and selection tests them all).
@@ -74,5 +81,35 @@ impl SelectionWatch {
     #[inline]
     pub fn watched(&self) -> &[u32] {
         &self.watched[..self.len]
+    }
+}
+
+/// A lower bound of every obstacle's clearance where the safety filter last measured them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FilterWatch {
+    at: Vec2,
+    clearance: Real,
+}
+
+impl FilterWatch {
+    /// `filter` applied to `wheels` for the robot at `position` (see
+    /// [`SafetyFilter::apply`]), skipped while `watch` proves it would change nothing;
+    /// renewed by every measuring application.
+    #[inline]
+    pub fn apply(
+        watch: &mut Option<Self>,
+        filter: &SafetyFilter,
+        (position, heading): (Vec2, Vec2),
+        wheels: WheelSpeeds,
+        actual: (Real, Real),
+    ) -> WheelSpeeds {
+        if let Some(w) = watch
+            && filter.leaves_unchanged(w.clearance - (position - w.at).norm(), wheels)
+        {
+            return wheels;
+        }
+        let (command, clearance) = filter.apply_measured(position, heading, wheels, actual);
+        *watch = clearance.map(|clearance| Self { at: position, clearance });
+        command
     }
 }

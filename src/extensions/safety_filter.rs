@@ -111,6 +111,9 @@ pub struct SafetyFilter {
     lag: Real,
     top_speed: Real,
     wheel_base: Real,
+    /// ε plus the look-ahead: a lower bound of the clearance of every obstacle the grid does
+    /// not visit (each is farther than its reach).
+    unvisited_clearance: Real,
 }
 
 impl SafetyFilter {
@@ -137,12 +140,24 @@ impl SafetyFilter {
             lag,
             top_speed,
             wheel_base,
+            unvisited_clearance: floor + look,
         }
     }
 
     /// The lag τ the filter accounts for \[s\] (0: none).
     pub fn lag(&self) -> Real {
         self.lag
+    }
+
+    /// Whether the filter leaves `wheels` unchanged wherever every obstacle's clearance is
+    /// at least `clearance` (a lower bound): without a lag, each obstacle's bound on the
+    /// forward speed is α·(cᵢ − ε)·dᵢ/(dᵢ·cos θᵢ) ≥ α·(cᵢ − ε), so none binds while
+    /// α·(c − ε) ≥ |v|.
+    #[inline]
+    pub fn leaves_unchanged(&self, clearance: Real, wheels: WheelSpeeds) -> bool {
+        let v = wheels.to_unicycle(self.wheel_base).0;
+        // Relative and absolute slack far above rounding.
+        self.lag == 0.0 && self.rate * (clearance - self.floor) >= v.abs() * (1.0 + 1e-9) + 1e-12
     }
 
     /// The wheel command for the robot at `position` facing `heading` (unit vector), its
@@ -152,6 +167,20 @@ impl SafetyFilter {
     /// rate is unchanged.
     #[inline]
     pub fn apply(&self, position: Vec2, heading: Vec2, wheels: WheelSpeeds, actual: (Real, Real)) -> WheelSpeeds {
+        self.apply_measured(position, heading, wheels, actual).0
+    }
+
+    /// [`SafetyFilter::apply`], with a lower bound of every obstacle's clearance at
+    /// `position` when it measured them (it did not when the robot neither moves nor is
+    /// moving): the obstacles it looked at, or the reach of its grid for the others.
+    #[inline]
+    pub fn apply_measured(
+        &self,
+        position: Vec2,
+        heading: Vec2,
+        wheels: WheelSpeeds,
+        actual: (Real, Real),
+    ) -> (WheelSpeeds, Option<Real>) {
         let (v, w) = wheels.to_unicycle(self.wheel_base);
         let (v_a, w_a) = actual;
         let lagged = self.lag > 0.0;
@@ -163,20 +192,22 @@ impl SafetyFilter {
             0.0
         };
         if sign == 0.0 {
-            return wheels;
+            return (wheels, None);
         }
         let direction = heading * sign;
         let (ahead, turn) = (v_a * sign, w_a * sign);
         let mut limited = v * sign;
+        let mut nearest = self.unvisited_clearance;
         self.grid.for_each_near(position, |i| {
             let o = &self.bodies[i];
             let rel = o.centre() - position;
+            let distance = rel.norm();
+            let clearance = distance - self.body_radius - o.radius;
+            nearest = nearest.min(clearance);
             let towards = rel.dot(&direction);
             if towards <= 0.0 {
                 return;
             }
-            let distance = rel.norm();
-            let clearance = distance - self.body_radius - o.radius;
             let cos = towards / distance;
             let bound = if lagged {
                 let sin = crate::math::cross(direction, rel) / distance;
@@ -191,6 +222,8 @@ impl SafetyFilter {
             limited = limited.min(bound);
         });
         let limited = limited.max(-self.top_speed);
-        if limited >= v * sign { wheels } else { WheelSpeeds::from_unicycle(sign * limited, w, self.wheel_base) }
+        let command =
+            if limited >= v * sign { wheels } else { WheelSpeeds::from_unicycle(sign * limited, w, self.wheel_base) };
+        (command, Some(nearest))
     }
 }

@@ -17,7 +17,7 @@ use std::ops::DerefMut;
 use std::time::Instant;
 
 /// One controller call in this many is timed for [`EpisodeResult::controller_step_ns`].
-pub const TIMING_SAMPLE: usize = 8;
+pub const TIMING_SAMPLE: usize = 32;
 
 /// The state of one run between steps.
 pub struct ClosedLoop<'a, C> {
@@ -37,6 +37,10 @@ pub struct ClosedLoop<'a, C> {
     period: usize,
     max_steps: usize,
     stuck_steps: usize,
+    /// (sin, cos) of `pose.heading`, as of the last command.
+    heading_trig: (Real, Real),
+    /// The step of the next stuck checkpoint (every `stuck_steps`).
+    next_checkpoint: usize,
     pose: Pose,
     /// Progress is the distance to go: along the path under guidance, else straight.
     best: Real,
@@ -86,6 +90,7 @@ where
         let planned_length = guide.as_ref().map_or(0.0, |g| g.plan().length);
         let best = guide.as_ref().map_or((pose.position() - target).norm(), Guide::remaining);
         let walked_at_checkpoint = controller.boundary_walked();
+        let stuck_steps = ((c.episode.stuck_window / dt).round() as usize).max(1);
         Self {
             map,
             config,
@@ -101,7 +106,9 @@ where
             dt,
             period: c.disturbance.control_period.map_or(1, |p| ((p / dt).round() as usize).max(1)),
             max_steps: (c.episode.time_limit / dt).ceil() as usize,
-            stuck_steps: ((c.episode.stuck_window / dt).round() as usize).max(1),
+            stuck_steps,
+            heading_trig: pose.heading.sin_cos(),
+            next_checkpoint: stuck_steps,
             pose,
             best,
             best_at_checkpoint: best,
@@ -129,6 +136,12 @@ where
         self.pose
     }
 
+    /// (sin, cos) of the pose's heading, as of the last [`ClosedLoop::command`]: what the
+    /// controller was given, and what a wheel model needs.
+    pub fn heading_trig(&self) -> (Real, Real) {
+        self.heading_trig
+    }
+
     /// The map being run.
     pub fn map(&self) -> &'a Map {
         self.map
@@ -154,7 +167,8 @@ where
             Some(Outcome::Reached)
         } else if steps >= self.max_steps {
             Some(Outcome::Timeout)
-        } else if steps > 0 && steps.is_multiple_of(self.stuck_steps) {
+        } else if steps == self.next_checkpoint {
+            self.next_checkpoint += self.stuck_steps;
             // A boundary walked by an escape is progress too: the way round an obstacle.
             let walked = self.controller.boundary_walked();
             let progress = self.best_at_checkpoint - self.best + (walked - self.walked_at_checkpoint);
@@ -171,8 +185,10 @@ where
         }
         let dt = self.dt;
         let period = self.period;
+        // Measured poses keep the true heading: the controller and the wheel model share it.
+        self.heading_trig = self.pose.heading.sin_cos();
         let control = match self.last {
-            Some(held) if !steps.is_multiple_of(period) => held,
+            Some(held) if period > 1 && !steps.is_multiple_of(period) => held,
             _ => {
                 let seen = self.disturbance.measure(self.pose);
                 let aim = match self.guide.as_mut() {
@@ -193,7 +209,8 @@ where
                 // Every TIMING_SAMPLE-th call is timed: reading the clock twice a step cost
                 // 3 % of a batched stress run.
                 let started = self.controller_calls.is_multiple_of(TIMING_SAMPLE).then(Instant::now);
-                let control = self.controller.step(seen, aim, &self.obstacles, dt * period as Real);
+                let control =
+                    self.controller.step_facing(seen, self.heading_trig, aim, &self.obstacles, dt * period as Real);
                 if let Some(started) = started {
                     self.controller_ns += started.elapsed().as_nanos();
                     self.timed_calls += 1;
@@ -215,8 +232,9 @@ where
             self.activations += 1;
         }
         if let Some(e) = control.tracking {
-            self.max_tracking = self.max_tracking.max(e.distance());
-            self.tracking_sum += e.distance();
+            let distance = e.distance();
+            self.max_tracking = self.max_tracking.max(distance);
+            self.tracking_sum += distance;
             self.tracking_steps += 1;
         }
         self.pending = Some(control);

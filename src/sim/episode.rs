@@ -265,7 +265,7 @@ fn drive<P: Plant>(
     let mut run =
         ClosedLoop::new(map, &settings.config, settings.noise_seed, controller, plant.time_step(), plant.pose());
     while let Some(wheels) = run.command() {
-        plant.step(wheels);
+        plant.step_facing(wheels, run.heading_trig());
         let next = plant.pose();
         let record = run.advance(next, plant.bend(run.pose(), next), plant.in_contact());
         observe(&record);

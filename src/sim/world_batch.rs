@@ -73,7 +73,7 @@ pub fn run_shared<'a>(
             let pose = body.pose(world);
             let mut run = ClosedLoop::new(map, config, noise_seed, controller.build(config), dt, pose);
             if let Some(wheels) = run.command() {
-                let _ = body.actuate(world, pose.heading, wheels);
+                let _ = body.actuate(world, run.heading_trig(), wheels);
                 *slot = Some(Slot {
                     index,
                     noise_seed,
@@ -119,7 +119,7 @@ pub fn run_shared<'a>(
                 let _ = slot.run.advance(next_pose, 0.0, false);
                 match slot.run.command() {
                     Some(wheels) => {
-                        let _ = slot.body.actuate(&mut world, next_pose.heading, wheels);
+                        let _ = slot.body.actuate(&mut world, slot.run.heading_trig(), wheels);
                         false
                     }
                     None => {

@@ -84,6 +84,12 @@ pub trait Plant {
     fn pose(&self) -> Pose;
     /// Advances one step of [`Plant::time_step`] with the commanded wheel speeds.
     fn step(&mut self, wheels: WheelSpeeds);
+    /// [`Plant::step`] with (sin, cos) of [`Plant::pose`]'s heading at hand, for a plant whose
+    /// wheel model needs them.
+    fn step_facing(&mut self, wheels: WheelSpeeds, heading_trig: (Real, Real)) {
+        let _ = heading_trig;
+        self.step(wheels);
+    }
     /// The fixed step \[s\].
     fn time_step(&self) -> Real;
     /// Whether the plant's own contact model reports the robot touching an obstacle.

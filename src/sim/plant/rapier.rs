@@ -136,13 +136,14 @@ impl RobotBody {
 
     /// The wheel model for the next step: applies the bounded impulses towards `wheels`;
     /// whether it changed the body's velocity (false when every correction was below the
-    /// motor resolution). `heading` is the body's, as [`RobotBody::pose`] read it since the
-    /// last step (read once: its `atan2` is a tenth of a batched step's own work).
-    pub fn actuate(&self, world: &mut PhysicsWorld, heading: Real, wheels: WheelSpeeds) -> bool {
+    /// motor resolution). `(sin, cos)` are of the body's heading as [`RobotBody::pose`] read
+    /// it since the last step (read once, and shared with the controller: the `atan2` and
+    /// `sincos` were a sixth of a batched step's own work).
+    pub fn actuate(&self, world: &mut PhysicsWorld, (sin, cos): (Real, Real), wheels: WheelSpeeds) -> bool {
         let (v_cmd, w_cmd) = wheels.to_unicycle(self.wheel_base);
         let body = &world.bodies[self.robot];
-        debug_assert_eq!(heading.to_bits(), body.rotation().angle().to_bits(), "a stale heading");
-        let forward = Vec2::new(heading.cos(), heading.sin());
+        debug_assert_eq!((sin, cos), body.rotation().angle().sin_cos(), "a stale heading");
+        let forward = Vec2::new(cos, sin);
         let lateral = Vec2::new(-forward.y, forward.x);
         let linvel = from_glam(body.linvel());
         let dv = (v_cmd - linvel.dot(&forward)).clamp(-self.max_dv, self.max_dv);
@@ -252,7 +253,11 @@ impl Plant for RapierPlant {
     }
 
     fn step(&mut self, wheels: WheelSpeeds) {
-        self.actuated = self.body.actuate(&mut self.world, self.pose.heading, wheels);
+        self.step_facing(wheels, self.pose.heading.sin_cos());
+    }
+
+    fn step_facing(&mut self, wheels: WheelSpeeds, heading_trig: (Real, Real)) {
+        self.actuated = self.body.actuate(&mut self.world, heading_trig, wheels);
         self.world.step();
         self.pose = self.body.pose(&self.world);
     }
