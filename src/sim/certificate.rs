@@ -4,7 +4,7 @@
 use crate::math::glam_boundary::to_glam;
 use crate::math::{Real, Vec2, closest_on_segment};
 use crate::scenario::Obstacle;
-use parry2d_f64::bounding_volume::Aabb;
+use parry2d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry2d_f64::math::{Pose as GlamPose, Vector as GlamVec2};
 use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
 use parry2d_f64::query::{self, PointQuery, ShapeCastOptions};
@@ -73,6 +73,8 @@ pub const SCAN_LIMIT: usize = 64;
 pub struct Certificate {
     obstacles: Vec<Obstacle>,
     bvh: Bvh,
+    /// The obstacles' boxes, the BVH's leaves.
+    aabbs: Vec<Aabb>,
     body_radius: Real,
     safety_margin: Real,
     max_obstacle_radius: Real,
@@ -117,6 +119,7 @@ impl Certificate {
         let mut certificate = Self {
             obstacles: obstacles.to_vec(),
             bvh: Bvh::from_leaves(BvhBuildStrategy::default(), &aabbs),
+            aabbs,
             body_radius,
             safety_margin,
             max_obstacle_radius: obstacles.iter().map(|o| o.radius).fold(0.0, Real::max),
@@ -273,14 +276,21 @@ impl Certificate {
         let lo = to_glam(p0).min(to_glam(p1)) - reach;
         let hi = to_glam(p0).max(to_glam(p1)) + reach;
         let swept = Aabb::new(lo, hi);
-        for leaf in self.bvh.intersect_aabb(&swept) {
-            let o = &self.obstacles[leaf as usize];
+        let mut visit = |leaf: usize| {
+            let o = &self.obstacles[leaf];
             let s = closest_on_segment(p0, p1, o.centre());
             let interior = if s > 0.0 && s < 1.0 { bend } else { 0.0 };
-            let c = self.clearance_to(p0 + (p1 - p0) * s, leaf as usize) - interior;
+            let c = self.clearance_to(p0 + (p1 - p0) * s, leaf) - interior;
             if c < lowest {
-                (lowest, lowest_s, lowest_i) = (c, s, Some(leaf as usize));
+                (lowest, lowest_s, lowest_i) = (c, s, Some(leaf));
             }
+        };
+        // The obstacles whose box meets the swept box: by a scan of the same boxes for a small
+        // map (in index order), from the BVH for a big one.
+        if self.obstacles.len() <= SCAN_LIMIT {
+            self.aabbs.iter().enumerate().filter(|(_, b)| b.intersects(&swept)).for_each(|(i, _)| visit(i));
+        } else {
+            self.bvh.intersect_aabb(&swept).for_each(|leaf| visit(leaf as usize));
         }
         let time = t0 + (t1 - t0) * lowest_s;
         self.record_min(lowest, time, lowest_i);
