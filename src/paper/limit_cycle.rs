@@ -152,9 +152,21 @@ impl LimitCycle {
     /// with u = xr/Rc, v = yr/Rc, (ẋr, ẏr) = ω0·Rc·(a·v + u(1 − u² − v²), −a·u + v(1 − u² − v²)).
     #[inline]
     pub fn field(&self, p: Vec2) -> Vec2 {
-        let a = self.direction.a();
+        let (q, k) = self.scaled(p);
+        self.field_at(q, k)
+    }
+
+    /// q = (p − Cᵢ)/Rc and k = 1 − |q|², the field's dimensionless state at `p`.
+    #[inline]
+    fn scaled(&self, p: Vec2) -> (Vec2, Real) {
         let q = (p - self.centre) / self.radius;
-        let k = 1.0 - q.norm_squared();
+        (q, 1.0 - q.norm_squared())
+    }
+
+    /// [`LimitCycle::field`] from [`LimitCycle::scaled`]'s (q, k).
+    #[inline]
+    fn field_at(&self, q: Vec2, k: Real) -> Vec2 {
+        let a = self.direction.a();
         Vec2::new(a * q.y + q.x * k, -a * q.x + q.y * k) * (self.omega0 * self.radius)
     }
 
@@ -172,16 +184,15 @@ impl LimitCycle {
     #[inline]
     pub fn reference(&self, p: Vec2) -> Reference {
         let a = self.direction.a();
-        let f = self.field(p);
+        let (q, k) = self.scaled(p);
+        let f = self.field_at(q, k);
         let raw_speed = f.norm();
         let capped = raw_speed > self.speed_cap;
         let velocity = if capped { f * (self.speed_cap / raw_speed) } else { f };
-        let speed = velocity.norm();
+        let speed = if capped { velocity.norm() } else { raw_speed };
         if raw_speed < 1e-12 {
             return Reference { velocity, speed, heading: 0.0, turn_rate: 0.0, accel: 0.0 };
         }
-        let q = (p - self.centre) / self.radius;
-        let k = 1.0 - q.norm_squared();
         let j11 = k - 2.0 * q.x * q.x;
         let j12 = a - 2.0 * q.x * q.y;
         let j21 = -a - 2.0 * q.x * q.y;
