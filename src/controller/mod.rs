@@ -308,10 +308,11 @@ impl HybridController {
                 let reference = active.cycle.reference(active.virtual_target);
                 let trig = heading_trig.unwrap_or_else(|| pose.heading.sin_cos());
                 let error = TrackingError::with_heading_trig(pose, trig, active.virtual_target, reference.heading);
-                let (gate, reference) = x.alignment_gate.apply(&mut active.gate, error.alpha_e, reference, dt);
+                let alpha_trig = error.alpha_e.sin_cos();
+                let (gate, reference) = x.alignment_gate.apply(&mut active.gate, alpha_trig.1, reference, dt);
                 let kappa = x.dimensionless_surface.kappa(&active.cycle);
                 let (v, w, surfaces) = match self.tracking.tracker {
-                    Tracker::Smc => sliding_mode_step(error, &reference, &self.gains, kappa),
+                    Tracker::Smc => sliding_mode_step(error, alpha_trig, &reference, &self.gains, kappa),
                     Tracker::Pid => {
                         let (v, w) = pid_law(error, &reference, &self.tracking.pid, &mut active.pid, dt);
                         (v, w, crate::paper::sliding_mode::surfaces(error, &reference, kappa))

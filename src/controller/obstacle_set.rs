@@ -198,10 +198,10 @@ impl ObstacleSet {
     }
 
     /// The obstacle whose convergence circle the robot is deepest inside while moving towards
-    /// its centre, with that depth (ties: the lower index); by a scan for up to `SCAN_LIMIT`
-    /// obstacles, through the grid for more. Both give the same obstacle.
+    /// its centre, with that depth (ties: the lower index); by a scan for up to
+    /// `URGENCY_SCAN_LIMIT` obstacles, through the grid for more. Both give the same obstacle.
     pub fn deepest_urgent(&self, robot: Vec2, heading: Vec2) -> Option<(usize, Real)> {
-        if self.obstacles.len() > SCAN_LIMIT {
+        if self.obstacles.len() > URGENCY_SCAN_LIMIT {
             self.deepest_urgent_by_grid(robot, heading)
         } else {
             self.deepest_urgent_by_scan(robot, heading)
@@ -321,6 +321,11 @@ impl ObstacleSet {
 /// (about 250 ns) is more than a scan of 100 obstacles (measured: 54 against 288 ns at 20
 /// obstacles, 330 against 607 ns at 100; the two meet near 200).
 pub const SCAN_LIMIT: usize = 128;
+
+/// Up to this many obstacles, the urgency test scans them all: the grid's nine cells cost
+/// about 40 ns (measured at random poses: 10 / 20 / 30 / 60 obstacles, scan 10 / 21 / 42 /
+/// 94 ns against the grid's 32 / 38 / 41 / 41).
+pub const URGENCY_SCAN_LIMIT: usize = 24;
 
 /// The parameter range [t0, t1] ⊂ [0, 1] of the segment `start + t·seg` inside the box
 /// (lo, hi), or `None` when it misses the box (Liang–Barsky).

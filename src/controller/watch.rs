@@ -21,8 +21,8 @@ use super::ObstacleSet;
 use super::obstacle_set::SCAN_LIMIT;
 use crate::extensions::SafetyFilter;
 use crate::math::{Real, Vec2, distance_to_segment};
-use crate::paper::robot::WheelSpeeds;
 use crate::paper::action_selection::SelectionRule;
+use crate::paper::robot::WheelSpeeds;
 
 /// The most obstacles a watch keeps (more near (l) and selection tests them all).
 pub const WATCH_CAPACITY: usize = 16;

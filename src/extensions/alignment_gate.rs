@@ -33,14 +33,14 @@ pub struct GateState {
 }
 
 impl AlignmentGate {
-    /// g for heading error `alpha_e`, and the reference slowed by it; `dt` is the control
-    /// step \[s\]. Off: g = 1 and the reference unchanged.
+    /// g for the heading error αe given as `cos_alpha_e`, and the reference slowed by it;
+    /// `dt` is the control step \[s\]. Off: g = 1 and the reference unchanged.
     #[inline]
-    pub fn apply(&self, state: &mut GateState, alpha_e: Real, reference: Reference, dt: Real) -> (Real, Reference) {
+    pub fn apply(&self, state: &mut GateState, cos_alpha_e: Real, reference: Reference, dt: Real) -> (Real, Reference) {
         if !self.enabled {
             return (1.0, reference);
         }
-        let g = alpha_e.cos().max(0.0);
+        let g = cos_alpha_e.max(0.0);
         let g_rate = match state.previous {
             Some(previous) if dt > 0.0 => (g - previous) / dt,
             _ => 0.0,

@@ -97,14 +97,16 @@ pub fn sat(s: Real, phi: Real) -> Real {
 /// eq. (20) with the −xe·w term of eq. (16) that eq. (21) drops.
 #[inline]
 pub fn sliding_mode_law(e: TrackingError, r: &Reference, gains: &SlidingModeParams, kappa: Real) -> (Real, Real) {
-    let (v, w, _) = sliding_mode_step(e, r, gains, kappa);
+    let (v, w, _) = sliding_mode_step(e, e.alpha_e.sin_cos(), r, gains, kappa);
     (v, w)
 }
 
-/// [`sliding_mode_law`] with the surfaces (s1, s2) it drove, as [`surfaces`] gives them.
+/// [`sliding_mode_law`] given (sin αe, cos αe), with the surfaces (s1, s2) it drove, as
+/// [`surfaces`] gives them.
 #[inline]
 pub fn sliding_mode_step(
     e: TrackingError,
+    (sin_alpha_e, cos_alpha_e): (Real, Real),
     r: &Reference,
     gains: &SlidingModeParams,
     kappa: Real,
@@ -117,11 +119,11 @@ pub fn sliding_mode_step(
     let dgamma_dye = kappa * vr / denom;
     let s1 = e.x_e;
     let s2 = e.alpha_e + gamma;
-    let mut w = r.turn_rate + dgamma_dvr * r.accel + dgamma_dye * vr * e.alpha_e.sin() + gains.k2 * sat(s2, gains.phi2);
+    let mut w = r.turn_rate + dgamma_dvr * r.accel + dgamma_dye * vr * sin_alpha_e + gains.k2 * sat(s2, gains.phi2);
     if gains.exact_angular_law {
         w /= 1.0 + e.x_e * dgamma_dye;
     }
-    let v = e.y_e * w + vr * e.alpha_e.cos() + gains.k1 * sat(s1, gains.phi1);
+    let v = e.y_e * w + vr * cos_alpha_e + gains.k1 * sat(s1, gains.phi1);
     (v, w, (s1, s2))
 }
 
