@@ -5,7 +5,9 @@ ir-sim builds the same scene (robot disc, circles, 10 ms step, collision checks 
 and is stepped with the commands hybridnav's controller sent in that scene, (v, w) from
 `hybridnav run MAP --trace`. hybridnav runs the same maps closed loop on one core
 (`hybridnav stress MAPS --jobs 1`), a world per episode (K = 1) and K per world. Prints one
-JSON object: ir-sim's step, hybridnav's closed-loop step (wall time per step) and the ratios.
+JSON object: ir-sim's step, hybridnav's closed-loop step (wall time per step) and the ratios,
+from `--repeats` interleaved rounds that time both sides (each round's figures, and their
+medians).
 """
 
 import argparse
@@ -90,18 +92,15 @@ def irsim_step_us(yaml_path, cmds):
     return 1e6 * elapsed / len(actions)
 
 
-def hybridnav_step_us(exe, maps_dir, world_batch, repeats):
-    """Median over `repeats` of a one-core `stress` over the maps: wall time per step."""
-    times = []
-    for _ in range(repeats):
-        out = subprocess.run(
-            [exe, "stress", str(maps_dir), "--jobs", "1", "--world-batch", str(world_batch), "--json"],
-            capture_output=True, text=True,
-        )
-        report = json.loads(out.stdout)
-        steps = sum(e["steps"] for e in report["episodes"])
-        times.append(1e6 * report["wall_time_s"] / steps)
-    return statistics.median(times)
+def hybridnav_step_us(exe, maps_dir, world_batch):
+    """One one-core `stress` over the maps: wall time per step."""
+    out = subprocess.run(
+        [exe, "stress", str(maps_dir), "--jobs", "1", "--world-batch", str(world_batch), "--json"],
+        capture_output=True, text=True,
+    )
+    report = json.loads(out.stdout)
+    steps = sum(e["steps"] for e in report["episodes"])
+    return 1e6 * report["wall_time_s"] / steps
 
 
 def main():
@@ -114,12 +113,11 @@ def main():
     p.add_argument("--wheel-base", type=float, default=0.053)
     args = p.parse_args()
     exe = args.hybridnav
-    scenes = []
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         maps_dir = tmp / "maps"
         maps_dir.mkdir()
-        irsim_total, steps_total = 0.0, 0
+        worlds = []
         for seed in range(1, args.seeds + 1):
             map_path, trace = maps_dir / f"map-{seed:03}.ron", tmp / f"trace-{seed}.csv"
             gen = [exe, "gen", "--seed", str(seed), "--density", "dense", "--obstacles", "30"]
@@ -127,25 +125,40 @@ def main():
             map_path.write_text(text)
             subprocess.run([exe, "run", str(map_path), "--trace", str(trace)], capture_output=True, check=False)
             start, target, obstacles = parse_map(text)
-            cmds = commands(trace, args.wheel_base)
             yaml_path = tmp / f"world-{seed}.yaml"
             yaml_path.write_text(world_yaml(start, target, obstacles, args.robot_radius, 0.01))
-            theirs = statistics.median(irsim_step_us(yaml_path, cmds) for _ in range(args.repeats))
-            irsim_total += theirs * len(cmds)
-            steps_total += len(cmds)
-            scenes.append({"seed": seed, "obstacles": len(obstacles), "steps": len(cmds), "irsim_step_us": theirs})
-        alone = hybridnav_step_us(exe, maps_dir, 1, args.repeats)
-        shared = hybridnav_step_us(exe, maps_dir, args.world_batch, args.repeats)
-    irsim_step = irsim_total / steps_total
+            worlds.append((seed, len(obstacles), yaml_path, commands(trace, args.wheel_base)))
+        steps_total = sum(len(cmds) for *_, cmds in worlds)
+        # Interleaved rounds, each timing both sides: the machine's speed drifts over a run,
+        # so each round's ratio compares like with like, and the medians are reported.
+        per_scene = {seed: [] for seed, *_ in worlds}
+        rounds = []
+        for _ in range(args.repeats):
+            irsim_total = 0.0
+            for seed, _, yaml_path, cmds in worlds:
+                theirs = irsim_step_us(yaml_path, cmds)
+                per_scene[seed].append(theirs)
+                irsim_total += theirs * len(cmds)
+            theirs = irsim_total / steps_total
+            alone = hybridnav_step_us(exe, maps_dir, 1)
+            shared = hybridnav_step_us(exe, maps_dir, args.world_batch)
+            rounds.append({"irsim_step_us": theirs, "hybridnav_step_us_k1": alone,
+                           f"hybridnav_step_us_k{args.world_batch}": shared,
+                           "ratio_k1": theirs / alone, f"ratio_k{args.world_batch}": theirs / shared})
+    scenes = [{"seed": seed, "obstacles": n, "steps": len(cmds), "irsim_step_us": statistics.median(per_scene[seed])}
+              for seed, n, _, cmds in worlds]
+    median = lambda key: statistics.median(r[key] for r in rounds)
+    k = args.world_batch
     result = {
         "irsim_version": getattr(irsim, "__version__", ""),
         "scenes": scenes,
         "steps": steps_total,
-        "irsim_step_us": irsim_step,
-        "hybridnav_step_us_k1": alone,
-        f"hybridnav_step_us_k{args.world_batch}": shared,
-        "ratio_k1": irsim_step / alone,
-        f"ratio_k{args.world_batch}": irsim_step / shared,
+        "rounds": rounds,
+        "irsim_step_us": median("irsim_step_us"),
+        "hybridnav_step_us_k1": median("hybridnav_step_us_k1"),
+        f"hybridnav_step_us_k{k}": median(f"hybridnav_step_us_k{k}"),
+        "ratio_k1": median("ratio_k1"),
+        f"ratio_k{k}": median(f"ratio_k{k}"),
     }
     json.dump(result, sys.stdout, indent=1)
     print()
