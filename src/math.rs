@@ -70,6 +70,21 @@ pub fn closest_on_segment(p0: Vec2, p1: Vec2, c: Vec2) -> Real {
     if len2 == 0.0 { 0.0 } else { ((c - p0).dot(&d) / len2).clamp(0.0, 1.0) }
 }
 
+/// A margin \[m\] above the rounding error of a distance computed from coordinates and radii
+/// of magnitude up to `scale` \[m\] (about 45 ulps of `scale`, and 1e-12 m): what a bound
+/// that must hold bit for bit (the watches, the certificate's nearest obstacle) gives away.
+#[inline]
+pub fn rounding_allowance(scale: Real) -> Real {
+    1e-12 + 1e-14 * scale
+}
+
+/// The sum |x| + |y| of the coordinates of `p` (an upper bound of its norm, without a square
+/// root).
+#[inline]
+pub fn l1_norm(p: Vec2) -> Real {
+    p.x.abs() + p.y.abs()
+}
+
 /// The distance from `c` to the segment [p0, p1].
 #[inline]
 pub fn distance_to_segment(c: Vec2, p0: Vec2, p1: Vec2) -> Real {

@@ -244,7 +244,9 @@ impl HybridController {
     }
 
     /// One control step: robot at `pose`, heading for `target` among `obstacles`; `dt` is
-    /// the time until the next step (the virtual target advances by it).
+    /// the time until the next step (the virtual target advances by it). `obstacles` is the
+    /// same set every step of an episode (the avoidance and the watches keep indices and
+    /// clearances of it): [`HybridController::reset`] before another map.
     pub fn step(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) -> ControlOutput {
         if self.kind == ControllerKind::Fuzzy {
             return self.behaviour_step(pose, target, dt);
@@ -345,7 +347,7 @@ impl HybridController {
             return;
         }
         let active = self.avoidance.map(|a| a.obstacle);
-        if self.watching && !self.watch.is_some_and(|w| w.holds(robot, target)) {
+        if self.watching && !self.watch.is_some_and(|w| w.holds(obstacles, robot, target)) {
             self.watch = SelectionWatch::start(obstacles, self.rule, robot, target);
         }
         let chosen = match &self.watch {

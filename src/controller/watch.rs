@@ -20,7 +20,7 @@
 use super::ObstacleSet;
 use super::obstacle_set::SCAN_LIMIT;
 use crate::extensions::SafetyFilter;
-use crate::math::{Real, Vec2, distance_to_segment};
+use crate::math::{Real, Vec2, distance_to_segment, l1_norm, rounding_allowance};
 use crate::paper::action_selection::SelectionRule;
 use crate::paper::robot::WheelSpeeds;
 
@@ -39,6 +39,8 @@ pub struct SelectionWatch {
     radius_squared: Real,
     watched: [u32; WATCH_CAPACITY],
     len: usize,
+    /// How many obstacles the watched set had (a watch belongs to one set).
+    set_len: usize,
 }
 
 impl SelectionWatch {
@@ -53,10 +55,13 @@ impl SelectionWatch {
             SelectionRule::Standard => obstacles.detection_margin().max(0.0),
         };
         let (mut watched, mut len, mut radius) = ([0; WATCH_CAPACITY], 0, Real::INFINITY);
+        let scale = l1_norm(robot) + l1_norm(aim) + margin;
         for (i, o) in obstacles.obstacles().iter().enumerate() {
-            let slack = distance_to_segment(o.centre(), robot, aim) - obstacles.convergence_radius(i) - margin;
+            let rc = obstacles.convergence_radius(i);
+            let slack = distance_to_segment(o.centre(), robot, aim) - rc - margin;
             if slack > WATCH_REACH {
-                radius = radius.min(slack);
+                // Less a margin above the rounding of D here and in the rules' own formulas.
+                radius = radius.min(slack - rounding_allowance(scale + l1_norm(o.centre()) + rc));
             } else if len < WATCH_CAPACITY {
                 watched[len] = i as u32;
                 len += 1;
@@ -64,16 +69,15 @@ impl SelectionWatch {
                 return None;
             }
         }
-        // Relative and absolute slack far above the rounding of D.
-        let radius = radius * (1.0 - 1e-9) - 1e-12;
-        Some(Self { robot, aim, radius_squared: radius * radius, watched, len })
+        Some(Self { robot, aim, radius_squared: radius * radius, watched, len, set_len: obstacles.len() })
     }
 
-    /// Whether the watched obstacles are still the only candidates for the robot at `robot`
-    /// bound for `aim`.
+    /// Whether the watched obstacles are still the only candidates in `obstacles` (the set
+    /// the watch was started on) for the robot at `robot` bound for `aim`.
     #[inline]
-    pub fn holds(&self, robot: Vec2, aim: Vec2) -> bool {
-        (robot - self.robot).norm_squared() < self.radius_squared
+    pub fn holds(&self, obstacles: &ObstacleSet, robot: Vec2, aim: Vec2) -> bool {
+        obstacles.len() == self.set_len
+            && (robot - self.robot).norm_squared() < self.radius_squared
             && (aim - self.aim).norm_squared() < self.radius_squared
     }
 
@@ -104,7 +108,7 @@ impl FilterWatch {
         actual: (Real, Real),
     ) -> WheelSpeeds {
         if let Some(w) = watch
-            && filter.leaves_unchanged(w.clearance - (position - w.at).norm(), wheels)
+            && filter.leaves_unchanged(w.clearance - (position - w.at).norm(), position, wheels)
         {
             return wheels;
         }

@@ -23,7 +23,7 @@
 //! commands sent). For τ → 0 it is the first-order barrier.
 
 use crate::controller::SpatialGrid;
-use crate::math::{ParamError, Real, Vec2, check_non_negative, check_positive};
+use crate::math::{ParamError, Real, Vec2, check_non_negative, check_positive, l1_norm, rounding_allowance};
 use crate::paper::robot::WheelSpeeds;
 use crate::scenario::Obstacle;
 use serde::{Deserialize, Serialize};
@@ -114,6 +114,8 @@ pub struct SafetyFilter {
     /// ε plus the look-ahead: a lower bound of the clearance of every obstacle the grid does
     /// not visit (each is farther than its reach).
     unvisited_clearance: Real,
+    /// The largest |x| + |y| + r of an obstacle, plus Rr: the scale of [`rounding_allowance`].
+    extent: Real,
 }
 
 impl SafetyFilter {
@@ -141,6 +143,7 @@ impl SafetyFilter {
             top_speed,
             wheel_base,
             unvisited_clearance: floor + look,
+            extent: bodies.iter().map(|o| l1_norm(o.centre()) + o.radius).fold(0.0, Real::max) + body_radius,
         }
     }
 
@@ -149,14 +152,15 @@ impl SafetyFilter {
         self.lag
     }
 
-    /// Whether the filter leaves `wheels` unchanged wherever every obstacle's clearance is
-    /// at least `clearance` (a lower bound): without a lag, each obstacle's bound on the
+    /// Whether the filter leaves `wheels` unchanged for the robot at `position` when every
+    /// obstacle's clearance is at least `clearance` (a lower bound): without a lag, each obstacle's bound on the
     /// forward speed is α·(cᵢ − ε)·dᵢ/(dᵢ·cos θᵢ) ≥ α·(cᵢ − ε), so none binds while
     /// α·(c − ε) ≥ |v|.
     #[inline]
-    pub fn leaves_unchanged(&self, clearance: Real, wheels: WheelSpeeds) -> bool {
+    pub fn leaves_unchanged(&self, clearance: Real, position: Vec2, wheels: WheelSpeeds) -> bool {
         let v = wheels.to_unicycle(self.wheel_base).0;
-        // Relative and absolute slack far above rounding.
+        // Less a margin above the rounding of the clearances and of the bound.
+        let clearance = clearance - rounding_allowance(l1_norm(position) + self.extent);
         self.lag == 0.0 && self.rate * (clearance - self.floor) >= v.abs() * (1.0 + 1e-9) + 1e-12
     }
 

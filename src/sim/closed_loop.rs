@@ -137,7 +137,7 @@ where
     }
 
     /// (sin, cos) of the pose's heading, as of the last [`ClosedLoop::command`]: what the
-    /// controller was given, and what a wheel model needs.
+    /// controller was given when it ran (not on a held step), and what a wheel model needs.
     pub fn heading_trig(&self) -> (Real, Real) {
         self.heading_trig
     }
