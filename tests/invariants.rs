@@ -151,9 +151,10 @@ proptest! {
     }
 
     /// The certificate's tracked nearest obstacle gives, at every step of a drive that grazes
-    /// and enters obstacles, exactly the clearance a fresh query gives.
+    /// and enters obstacles, exactly the clearance a fresh query gives: on maps it scans (10,
+    /// 30 obstacles) and on one it searches through its BVH (100).
     #[test]
-    fn tracked_clearance_equals_a_fresh_query(seed in 0u64..1000, n in prop_oneof![Just(10usize), Just(30)]) {
+    fn tracked_clearance_equals_a_fresh_query(seed in 0u64..1000, n in prop_oneof![Just(10usize), Just(30), Just(100)]) {
         use hybridnav::math::Vec2;
         use hybridnav::sim::certificate::Certificate;
         let rr = Config::default().robot.body_radius;

@@ -69,6 +69,10 @@ pub struct CertificateReport {
 /// from 66 to 23 ns on a 10-obstacle map and from 104 to 51 ns on a 30-obstacle one.
 pub const SCAN_LIMIT: usize = 64;
 
+/// On a map searched through the BVH, obstacles farther than this beyond the nearest one \[m\]
+/// are not measured for the second nearest: the nearest is then tracked for at most half of it.
+const NEAREST_WINDOW: Real = 0.05;
+
 /// The per-step certificate for one map: the obstacles, their boxes and a parry BVH over them,
 /// the nearest obstacle tracked from step to step, and the running minimum. Allocation-free
 /// after [`Certificate::new`].
@@ -178,7 +182,7 @@ impl Certificate {
 
     /// [`Certificate::clearance_at`] for the robot moved `step` from where it was last
     /// measured: the same answer, from one distance while the last scan's nearest obstacle
-    /// provably stays nearest, else a scan (which renews [`Nearest`]).
+    /// provably stays nearest, else a scan or a BVH search (which renew [`Nearest`]).
     fn clearance_tracked(&mut self, p: Vec2, step: Real) -> (Real, Option<usize>) {
         if self.nearest.holds_after(step) {
             let index = self.nearest.index;
@@ -194,7 +198,27 @@ impl Certificate {
             }
             return (best, index);
         }
-        self.clearance_by_bvh(p)
+        let (best, index) = self.clearance_by_bvh(p);
+        if let Some(index) = index {
+            self.nearest = self.nearest_by_bvh(p, best, index);
+        }
+        (best, index)
+    }
+
+    /// [`Nearest`] from the BVH for the robot at `p`, whose nearest obstacle `index` has
+    /// clearance `best`: the second nearest among the obstacles whose box meets the box
+    /// within [`NEAREST_WINDOW`] of that clearance, or at least the window when none does.
+    fn nearest_by_bvh(&self, p: Vec2, best: Real, index: usize) -> Nearest {
+        let allowance = rounding_allowance(l1_norm(p) + self.extent);
+        let half = GlamVec2::splat((best + NEAREST_WINDOW).max(0.0) + self.body_radius + allowance);
+        let around = Aabb::new(to_glam(p) - half, to_glam(p) + half);
+        let second = self
+            .bvh
+            .intersect_aabb(&around)
+            .filter(|&leaf| leaf as usize != index)
+            .map(|leaf| self.clearance_to(p, leaf as usize))
+            .fold(best + NEAREST_WINDOW, Real::min);
+        Nearest { index, gap: second - best - 2.0 * allowance, travel: 0.0 }
     }
 
     /// The smallest separation at `p` and its obstacle, and the second smallest, when the
