@@ -14,7 +14,7 @@ pub use interface::Controller;
 pub use obstacle_set::{ObstacleSet, SCAN_LIMIT};
 pub use pid_tracker::{PidParams, PidState, Tracker, TrackingParams, pid_law};
 pub use sensing::SensingParams;
-pub use spatial_grid::SpatialGrid;
+pub use spatial_grid::{CellBlock, SpatialGrid};
 pub use watch::{FilterWatch, SelectionWatch, WATCH_CAPACITY, WATCH_REACH};
 
 use crate::config::Config;

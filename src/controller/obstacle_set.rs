@@ -267,13 +267,18 @@ impl ObstacleSet {
         let h = self.grid.cell();
         let (first, last) = (enter * length, leave * length);
         let samples = ((last - first) / h).ceil() as usize + 1;
+        let mut seen = None;
         for k in 0..=samples {
             let s = (first + k as Real * h).min(last);
             if best.is_some_and(|b| s > b.along * length + 3.0 * h) {
                 break;
             }
             let p = if length > 0.0 { robot + seg * (s / length) } else { robot };
-            self.grid.for_each_in_cells(p, |i| self.consider(SelectionRule::Proposed, robot, target, i, &mut best));
+            // Consecutive samples' blocks overlap: each cell once (a second visit of an
+            // obstacle would change nothing).
+            seen = self.grid.for_each_in_new_cells(p, seen, |i| {
+                self.consider(SelectionRule::Proposed, robot, target, i, &mut best)
+            });
         }
         best
     }

@@ -110,19 +110,40 @@ impl SpatialGrid {
     /// every gridded item within one cell side of `p` (some farther ones too). Not the outsized
     /// ones: see [`SpatialGrid::always`].
     #[inline]
-    pub fn for_each_in_cells(&self, p: Vec2, mut visit: impl FnMut(usize)) {
+    pub fn for_each_in_cells(&self, p: Vec2, visit: impl FnMut(usize)) {
+        let _ = self.for_each_in_new_cells(p, None, visit);
+    }
+
+    /// [`SpatialGrid::for_each_in_cells`] skipping the cells of `seen`, the block an earlier
+    /// call returned; returns this call's block (`None` when `p` is off the grid). A walk
+    /// along a line thus visits each cell once instead of up to three times.
+    #[inline]
+    pub fn for_each_in_new_cells(
+        &self,
+        p: Vec2,
+        seen: Option<CellBlock>,
+        mut visit: impl FnMut(usize),
+    ) -> Option<CellBlock> {
         let (cx, cy) = self.coords(p);
         if cx < -1 || cy < -1 || cx > self.nx as i64 || cy > self.ny as i64 {
-            return;
+            return None;
         }
-        for iy in (cy - 1).max(0)..=(cy + 1).min(self.ny as i64 - 1) {
-            for ix in (cx - 1).max(0)..=(cx + 1).min(self.nx as i64 - 1) {
+        let block = CellBlock {
+            x: ((cx - 1).max(0), (cx + 1).min(self.nx as i64 - 1)),
+            y: ((cy - 1).max(0), (cy + 1).min(self.ny as i64 - 1)),
+        };
+        for iy in block.y.0..=block.y.1 {
+            for ix in block.x.0..=block.x.1 {
+                if seen.is_some_and(|s| s.contains(ix, iy)) {
+                    continue;
+                }
                 let c = self.cell_index((ix, iy));
                 for &item in &self.items[self.starts[c] as usize..self.starts[c + 1] as usize] {
                     visit(item as usize);
                 }
             }
         }
+        Some(block)
     }
 
     /// Calls `visit` with every item within its reach of `p` (and some others): the gridded
@@ -150,4 +171,18 @@ fn outsized(reaches: &[Real]) -> Vec<u32> {
     big.truncate(MAX_ALWAYS);
     big.sort_unstable();
     big
+}
+
+/// A rectangle of grid cells, inclusive column and row ranges.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CellBlock {
+    x: (i64, i64),
+    y: (i64, i64),
+}
+
+impl CellBlock {
+    #[inline]
+    fn contains(&self, ix: i64, iy: i64) -> bool {
+        (self.x.0..=self.x.1).contains(&ix) && (self.y.0..=self.y.1).contains(&iy)
+    }
 }
