@@ -248,9 +248,6 @@ impl HybridController {
     /// same set every step of an episode (the avoidance and the watches keep indices and
     /// clearances of it): [`HybridController::reset`] before another map.
     pub fn step(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) -> ControlOutput {
-        if self.kind == ControllerKind::Fuzzy {
-            return self.behaviour_step(pose, target, dt);
-        }
         self.step_with_heading_trig(pose, pose.heading.sin_cos(), target, obstacles, dt)
     }
 
@@ -351,7 +348,7 @@ impl HybridController {
             self.watch = SelectionWatch::start(obstacles, self.rule, robot, target);
         }
         let chosen = match &self.watch {
-            Some(watch) => obstacles.select_among(self.rule, (robot, heading), target, active, watch.watched()),
+            Some(watch) => obstacles.select_among(self.rule, robot, heading, target, active, watch.watched()),
             None => obstacles.select(self.rule, robot, heading, target, active),
         };
         let escape = &self.extensions.boundary_escape;

@@ -143,7 +143,8 @@ impl ObstacleSet {
     pub fn select_among(
         &self,
         rule: SelectionRule,
-        (robot, heading): (Vec2, Vec2),
+        robot: Vec2,
+        heading: Vec2,
         target: Vec2,
         active: Option<usize>,
         candidates: &[u32],
@@ -162,11 +163,7 @@ impl ObstacleSet {
     ) -> Option<Annoyance> {
         let urgent = self.urgency.as_ref().and_then(|_| match among {
             None => self.deepest_urgent(robot, heading),
-            Some(candidates) => {
-                let mut best = None;
-                candidates.iter().for_each(|&i| self.consider_urgent(robot, heading, i as usize, &mut best));
-                best
-            }
+            Some(candidates) => self.deepest_urgent_among(robot, heading, candidates.iter().map(|&i| i as usize)),
         });
         if self.keep_active
             && let Some(a) = active
@@ -186,9 +183,7 @@ impl ObstacleSet {
         urgent.map(|(u, _)| self.annoyance_of(u, robot)).or_else(|| match among {
             None => self.select_by_rule(rule, robot, target),
             Some(candidates) => {
-                let mut best = None;
-                candidates.iter().for_each(|&i| self.consider(rule, robot, target, i as usize, &mut best));
-                best
+                self.nearest_annoying_among(rule, robot, target, candidates.iter().map(|&i| i as usize))
             }
         })
     }
@@ -218,14 +213,37 @@ impl ObstacleSet {
     /// [`ObstacleSet::deepest_urgent`] by testing every obstacle, in index order; those
     /// behind the robot or clearly outside their circle cost no square root.
     pub fn deepest_urgent_by_scan(&self, robot: Vec2, heading: Vec2) -> Option<(usize, Real)> {
-        let mut best: Option<(usize, Real)> = None;
-        for (i, (o, &rc)) in self.obstacles.iter().zip(&self.convergence_radii).enumerate() {
-            let rel = o.centre() - robot;
+        let inside_ahead = |&i: &usize| {
+            let rel = self.obstacles[i].centre() - robot;
+            let rc = self.convergence_radii[i];
             // A relative slack far above rounding: a skipped obstacle is outside its circle.
-            if rel.dot(&heading) > 0.0 && rel.norm_squared() < rc * rc * (1.0 + 1e-9) {
-                self.consider_urgent(robot, heading, i, &mut best);
-            }
-        }
+            rel.dot(&heading) > 0.0 && rel.norm_squared() < rc * rc * (1.0 + 1e-9)
+        };
+        self.deepest_urgent_among(robot, heading, (0..self.obstacles.len()).filter(inside_ahead))
+    }
+
+    /// [`ObstacleSet::deepest_urgent`] among `candidates`.
+    fn deepest_urgent_among(
+        &self,
+        robot: Vec2,
+        heading: Vec2,
+        candidates: impl Iterator<Item = usize>,
+    ) -> Option<(usize, Real)> {
+        let mut best = None;
+        candidates.for_each(|i| self.consider_urgent(robot, heading, i, &mut best));
+        best
+    }
+
+    /// The rule's choice among `candidates`, sensed ones only (ties: the lower index).
+    fn nearest_annoying_among(
+        &self,
+        rule: SelectionRule,
+        robot: Vec2,
+        target: Vec2,
+        candidates: impl Iterator<Item = usize>,
+    ) -> Option<Annoyance> {
+        let mut best = None;
+        candidates.for_each(|i| self.consider(rule, robot, target, i, &mut best));
         best
     }
 
@@ -305,9 +323,7 @@ impl ObstacleSet {
         if self.obstacles.len() > SCAN_LIMIT {
             self.select_by_grid(rule, robot, target)
         } else if self.sensed_gap.is_finite() {
-            let mut best = None;
-            (0..self.obstacles.len()).for_each(|i| self.consider(rule, robot, target, i, &mut best));
-            best
+            self.nearest_annoying_among(rule, robot, target, 0..self.obstacles.len())
         } else {
             self.select_by_scan(rule, robot, target)
         }

@@ -153,9 +153,9 @@ impl SafetyFilter {
     }
 
     /// Whether the filter leaves `wheels` unchanged for the robot at `position` when every
-    /// obstacle's clearance is at least `clearance` (a lower bound): without a lag, each obstacle's bound on the
-    /// forward speed is α·(cᵢ − ε)·dᵢ/(dᵢ·cos θᵢ) ≥ α·(cᵢ − ε), so none binds while
-    /// α·(c − ε) ≥ |v|.
+    /// obstacle's clearance is at least `clearance` (a lower bound): without a lag, each
+    /// obstacle's bound on the forward speed is α·(cᵢ − ε)·dᵢ/(dᵢ·cos θᵢ) ≥ α·(cᵢ − ε), so
+    /// none binds while α·(c − ε) ≥ |v|.
     #[inline]
     pub fn leaves_unchanged(&self, clearance: Real, position: Vec2, wheels: WheelSpeeds) -> bool {
         let v = wheels.to_unicycle(self.wheel_base).0;

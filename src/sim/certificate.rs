@@ -172,12 +172,19 @@ impl Certificate {
     /// BVH above, or where the robot overlaps an obstacle (the penetration depth is parry's
     /// contact query).
     pub fn clearance_at(&self, p: Vec2) -> (Real, Option<usize>) {
+        let (best, index, _) = self.nearest_two(p);
+        (best, index)
+    }
+
+    /// [`Certificate::clearance_at`], with the second smallest separation when a scan found it.
+    fn nearest_two(&self, p: Vec2) -> (Real, Option<usize>, Option<Real>) {
         if self.obstacles.len() <= SCAN_LIMIT
-            && let Some((best, index, _)) = self.separation_scan(p)
+            && let Some((best, index, second)) = self.separation_scan(p)
         {
-            return (best, index);
+            return (best, index, Some(second));
         }
-        self.clearance_by_bvh(p)
+        let (best, index) = self.clearance_by_bvh(p);
+        (best, index, None)
     }
 
     /// [`Certificate::clearance_at`] for the robot moved `step` from where it was last
@@ -188,37 +195,30 @@ impl Certificate {
             let index = self.nearest.index;
             return (self.clearance_to(p, index), Some(index));
         }
-        self.nearest = Nearest::NONE;
-        if self.obstacles.len() <= SCAN_LIMIT
-            && let Some((best, index, second)) = self.separation_scan(p)
-        {
-            if let Some(index) = index {
+        let (best, index, second) = self.nearest_two(p);
+        self.nearest = match index {
+            Some(index) => {
+                let second = second.unwrap_or_else(|| self.second_by_bvh(p, best, index));
                 let gap = second - best - 2.0 * rounding_allowance(l1_norm(p) + self.extent);
-                self.nearest = Nearest { index, gap, travel: 0.0 };
+                Nearest { index, gap, travel: 0.0 }
             }
-            return (best, index);
-        }
-        let (best, index) = self.clearance_by_bvh(p);
-        if let Some(index) = index {
-            self.nearest = self.nearest_by_bvh(p, best, index);
-        }
+            None => Nearest::NONE,
+        };
         (best, index)
     }
 
-    /// [`Nearest`] from the BVH for the robot at `p`, whose nearest obstacle `index` has
-    /// clearance `best`: the second nearest among the obstacles whose box meets the box
-    /// within [`NEAREST_WINDOW`] of that clearance, or at least the window when none does.
-    fn nearest_by_bvh(&self, p: Vec2, best: Real, index: usize) -> Nearest {
+    /// A lower bound of the second smallest clearance at `p`, from the BVH, where obstacle
+    /// `index` has the smallest, `best`: exact among the obstacles whose box meets the box
+    /// within [`NEAREST_WINDOW`] of that clearance, and the window when none does.
+    fn second_by_bvh(&self, p: Vec2, best: Real, index: usize) -> Real {
         let allowance = rounding_allowance(l1_norm(p) + self.extent);
         let half = GlamVec2::splat((best + NEAREST_WINDOW).max(0.0) + self.body_radius + allowance);
         let around = Aabb::new(to_glam(p) - half, to_glam(p) + half);
-        let second = self
-            .bvh
+        self.bvh
             .intersect_aabb(&around)
             .filter(|&leaf| leaf as usize != index)
             .map(|leaf| self.clearance_to(p, leaf as usize))
-            .fold(best + NEAREST_WINDOW, Real::min);
-        Nearest { index, gap: second - best - 2.0 * allowance, travel: 0.0 }
+            .fold(best + NEAREST_WINDOW, Real::min)
     }
 
     /// The smallest separation at `p` and its obstacle, and the second smallest, when the
