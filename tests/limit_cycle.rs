@@ -81,3 +81,29 @@ fn direction_rule_of_equation_9_on_both_sides_of_the_axis() {
     let frame = obstacle_frame(Vec2::new(2.0, 1.3), centre, west);
     assert!((frame.x + 1.0).abs() < 1e-12 && (frame.y + 0.3).abs() < 1e-12, "{frame:?}");
 }
+
+/// The avoidance step hands the RK4 advance the reference's velocity as its first stage
+/// (`advance_from`): that is the capped field at the point, bit for bit, so the virtual
+/// target moves exactly as `advance` moves it, inside and outside the circle, capped or not.
+#[test]
+fn advance_from_the_reference_velocity_is_advance() {
+    for direction in [Direction::Clockwise, Direction::CounterClockwise] {
+        for speed_cap in [f64::INFINITY, 0.4, 0.05] {
+            let lc = LimitCycle { speed_cap, ..cycle(direction) };
+            for i in 0..400 {
+                let angle = i as f64 * 0.37;
+                let r = 0.02 + 0.01 * i as f64;
+                let p = lc.centre + Vec2::new(r * angle.cos(), r * angle.sin());
+                let k1 = lc.reference(p).velocity;
+                for dt in [0.01, 0.05] {
+                    let (a, b) = (lc.advance_from(p, k1, dt), lc.advance(p, dt));
+                    assert_eq!(
+                        (a.x.to_bits(), a.y.to_bits()),
+                        (b.x.to_bits(), b.y.to_bits()),
+                        "at {p:?}, cap {speed_cap}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -305,6 +305,7 @@ impl HybridController {
             }
             Some(active) => {
                 let reference = active.cycle.reference(active.virtual_target);
+                let field_here = reference.velocity;
                 let trig = heading_trig.unwrap_or_else(|| pose.heading.sin_cos());
                 let error = TrackingError::with_heading_trig(pose, trig, active.virtual_target, reference.heading);
                 let alpha_trig = error.alpha_e.sin_cos();
@@ -322,7 +323,7 @@ impl HybridController {
                 } else {
                     1.0
                 };
-                active.virtual_target = active.cycle.advance(active.virtual_target, dt * gate * pace);
+                active.virtual_target = active.cycle.advance_from(active.virtual_target, field_here, dt * gate * pace);
                 ControlOutput {
                     wheels: WheelSpeeds::from_unicycle(v, w, self.wheel_base).saturate(self.wheel_speed_max),
                     mode: Mode::Avoidance,

@@ -206,7 +206,14 @@ impl LimitCycle {
     /// One RK4 step of the virtual target along the capped field.
     #[inline]
     pub fn advance(&self, p: Vec2, dt: Real) -> Vec2 {
-        let k1 = self.capped_field(p);
+        self.advance_from(p, self.capped_field(p), dt)
+    }
+
+    /// [`LimitCycle::advance`] with the capped field at `p` given: `k1` is
+    /// [`LimitCycle::reference`]'s velocity there (the same bits), so a step that took the
+    /// reference evaluates the field three times, not four.
+    #[inline]
+    pub fn advance_from(&self, p: Vec2, k1: Vec2, dt: Real) -> Vec2 {
         let k2 = self.capped_field(p + k1 * (0.5 * dt));
         let k3 = self.capped_field(p + k2 * (0.5 * dt));
         let k4 = self.capped_field(p + k3 * dt);

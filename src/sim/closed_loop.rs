@@ -13,6 +13,8 @@ use crate::scenario::map::Map;
 use crate::sim::certificate::{Certificate, Verdict};
 use crate::sim::disturbance::Disturbance;
 use crate::sim::episode::{EpisodeResult, Outcome, PlanStatus, StepRecord};
+#[cfg(doc)]
+use crate::sim::plant::Plant;
 use std::ops::DerefMut;
 use std::time::Instant;
 
@@ -242,15 +244,17 @@ where
     }
 
     /// Certifies and measures the step the plant just made to `next`; `bend` bounds how far
-    /// its path left the straight segment, `in_contact` is the plant's own contact report.
-    /// Returns the step's record for an observer.
-    pub fn advance(&mut self, next: Pose, bend: Real, in_contact: bool) -> StepRecord {
+    /// its path left the straight segment, `in_contact` is the plant's own contact report,
+    /// asked with the step's certified clearance (a lower bound over the step: see
+    /// [`Plant::in_contact_at`]). Returns the step's record for an observer.
+    #[inline]
+    pub fn advance(&mut self, next: Pose, bend: Real, in_contact: impl FnOnce(Real) -> bool) -> StepRecord {
         let control = self.pending.take().expect("advance follows a command");
         self.steps += 1;
         let time = self.steps as Real * self.dt;
         self.path_length += (next.position() - self.pose.position()).norm();
         let clearance = self.certificate.observe_bent(time, next.position(), bend);
-        if in_contact {
+        if in_contact(clearance) {
             self.certificate.note_plant_contact(time, next.position());
         }
         let record = StepRecord { time: time - self.dt, pose: self.pose, control, clearance };

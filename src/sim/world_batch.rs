@@ -26,15 +26,22 @@ use crate::sim::closed_loop::ClosedLoop;
 use crate::sim::episode::{EpisodeResult, RunSettings, run_map};
 #[cfg(doc)]
 use crate::sim::plant::rapier::ContactState;
+use crate::sim::plant::region::Interior;
 use crate::sim::plant::{Regions, RobotBody, empty_world};
 use rapier2d_f64::prelude::PhysicsWorld;
 use std::time::Instant;
+
+// NOTE: a robot at least this far inside its region cannot touch another region's obstacles,
+// which keep half a metre from their region's edge.
+const REGION_MARGIN: f64 = 0.25;
 
 /// One episode in the world: its body, its loop, its share of the wall clock.
 struct Slot<'a> {
     index: usize,
     noise_seed: u64,
     body: RobotBody,
+    /// Its region less [`REGION_MARGIN`]: a robot outside leaves the world.
+    interior: Interior,
     run: ClosedLoop<'a, Box<dyn Controller + Send>>,
     wall_ns: f64,
     /// Joined during the current world step: not charged for it.
@@ -54,9 +61,6 @@ pub fn run_shared<'a>(
     mut next: impl FnMut() -> Option<(usize, &'a Map, u64)>,
     mut done: impl FnMut(usize, EpisodeResult),
 ) -> usize {
-    // NOTE: a robot at least this far inside its region cannot touch another region's
-    // obstacles, which keep half a metre from their region's edge.
-    const REGION_MARGIN: f64 = 0.25;
     let capacity = capacity.clamp(1, regions.capacity());
     let mut world = empty_world(config);
     let dt = config.plant.time_step;
@@ -78,6 +82,7 @@ pub fn run_shared<'a>(
                     index,
                     noise_seed,
                     body,
+                    interior: regions.interior(region, REGION_MARGIN),
                     run,
                     wall_ns: began.elapsed().as_nanos() as f64,
                     fresh: true,
@@ -103,10 +108,21 @@ pub fn run_shared<'a>(
         world.step();
         for (region, entry) in slots.iter_mut().enumerate() {
             let Some(slot) = entry.as_mut() else { continue };
-            let next_pose = slot.body.pose(&world);
-            let contacts = slot.body.contacts(&world);
-            let inside = regions.holds(region, slot.body.world_position(&world), REGION_MARGIN);
-            let ended = if contacts.pushed || contacts.deepest.is_some() || !inside {
+            let (next_pose, centre) = slot.body.pose_and_world_position(&world);
+            let inside = slot.interior.holds(centre);
+            // The certificate first: its clearance over the step spares the contact graph's
+            // walk when no contact point can exist. A tainted run is discarded, so advancing
+            // it first changes nothing.
+            let mut touched = false;
+            if inside {
+                let body = &slot.body;
+                // rapier moves a body straight within a step: no bend.
+                let _ = slot.run.advance(next_pose, 0.0, |clearance| {
+                    touched = body.contacts_at(&world, clearance).any();
+                    false
+                });
+            }
+            let ended = if touched || !inside {
                 // A contact solved beside other robots' may differ from the lone solve, and a
                 // robot out of its region is out of the frame's promise: run it alone.
                 if let Some(tainted) = entry.take() {
@@ -115,8 +131,6 @@ pub fn run_shared<'a>(
                 }
                 true
             } else {
-                // rapier moves a body straight within a step: no bend.
-                let _ = slot.run.advance(next_pose, 0.0, false);
                 match slot.run.command() {
                     Some(wheels) => {
                         let _ = slot.body.actuate(&mut world, slot.run.heading_trig(), wheels);

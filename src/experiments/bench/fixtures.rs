@@ -242,6 +242,9 @@ impl crate::sim::Plant for Recorder {
     fn in_contact(&self) -> bool {
         self.plant.in_contact()
     }
+    fn in_contact_at(&self, clearance: Real) -> bool {
+        self.plant.in_contact_at(clearance)
+    }
 }
 
 /// Runs `map` under `config` and records it.

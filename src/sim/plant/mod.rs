@@ -97,6 +97,14 @@ pub trait Plant {
         false
     }
 
+    /// [`Plant::in_contact`] for the step just made, given a lower bound of the robot's
+    /// clearance over it (the certificate's): a plant whose contacts need the robot within
+    /// some distance of an obstacle answers `false` beyond it without looking.
+    fn in_contact_at(&self, clearance: Real) -> bool {
+        let _ = clearance;
+        self.in_contact()
+    }
+
     /// How far the centre's path over the last step, from `from` to `to`, may leave the
     /// straight segment between them \[m\]; 0 for a plant that moves straight within a step
     /// (rapier integrates each step at constant velocity).

@@ -27,6 +27,9 @@ pub struct RobotBody {
     max_dw: Real,
     max_dlat: Real,
     velocity_resolution: Real,
+    /// Beyond this clearance over a step rapier made no contact point \[m\]: see
+    /// [`RobotBody::contacts_at`].
+    contact_reach: Real,
 }
 
 /// A world without gravity at the configured step and length unit, holding nothing.
@@ -75,12 +78,19 @@ impl RobotBody {
             .soft_ccd_prediction(p.soft_ccd_distance);
         let collider = ColliderBuilder::ball(rr).mass(p.mass).friction(0.0).restitution(0.0);
         let (robot, robot_collider) = world.insert(body, collider);
+        // NOTE: rapier's narrow phase makes contact points only within its effective
+        // prediction distance, max(prediction distance, dt·|v|) with v clamped to the soft-CCD
+        // distance per step (colliders without contact skin); the allowance covers the
+        // rounding of world against map coordinates many times over.
+        let prediction = world.integration_parameters.prediction_distance();
+        let contact_reach = prediction.max(p.soft_ccd_distance) * (1.0 + 1e-6) + 1e-9;
         Self {
             robot,
             robot_collider,
             obstacles,
             offset,
             velocity_resolution: p.velocity_resolution,
+            contact_reach,
             mass: p.mass,
             // NOTE: solid disc, I = ½·m·Rr².
             inertia: 0.5 * p.mass * rr * rr,
@@ -111,9 +121,16 @@ impl RobotBody {
 
     /// The pose in map coordinates.
     pub fn pose(&self, world: &PhysicsWorld) -> Pose {
+        self.pose_and_world_position(world).0
+    }
+
+    /// [`RobotBody::pose`] and [`RobotBody::world_position`] from one look-up of the body.
+    #[inline]
+    pub fn pose_and_world_position(&self, world: &PhysicsWorld) -> (Pose, Vec2) {
         let body = &world.bodies[self.robot];
-        let t = from_glam(body.translation()) - self.offset;
-        Pose::new(t.x, t.y, body.rotation().angle())
+        let centre = from_glam(body.translation());
+        let t = centre - self.offset;
+        (Pose::new(t.x, t.y, body.rotation().angle()), centre)
     }
 
     /// The centre in world coordinates (the map's plus the offset).
@@ -165,7 +182,7 @@ impl RobotBody {
     /// What rapier's last step did at the robot's contacts.
     pub fn contacts(&self, world: &PhysicsWorld) -> ContactState {
         let tolerance = world.integration_parameters.allowed_linear_error();
-        let mut state = ContactState { deepest: None, pushed: false };
+        let mut state = ContactState::NONE;
         for manifold in world.contact_pairs_with(self.robot_collider).flat_map(|pair| pair.manifolds()) {
             for c in &manifold.points {
                 state.pushed |= c.data.impulse != 0.0;
@@ -175,6 +192,18 @@ impl RobotBody {
             }
         }
         state
+    }
+
+    /// [`RobotBody::contacts`] after a step over which the robot's clearance stayed at least
+    /// `clearance` (the certificate's lower bound, in map coordinates): no contact beyond the
+    /// reach of rapier's contact points, without looking.
+    ///
+    /// rapier finds contacts along the step (at its start, and at CCD substeps on the way),
+    /// so a clearance kept over the whole step beyond that reach leaves no point to push or
+    /// touch. The answer is [`RobotBody::contacts`]' either way.
+    #[inline]
+    pub fn contacts_at(&self, world: &PhysicsWorld, clearance: Real) -> ContactState {
+        if clearance > self.contact_reach { ContactState::NONE } else { self.contacts(world) }
     }
 
     /// See [`ContactState::deepest`].
@@ -197,6 +226,16 @@ pub struct ContactState {
     /// solved beside another robot's can differ from the lone solve by about 10⁻¹² m; without
     /// a push no constraint changes the robot's velocity, wherever it was solved.
     pub pushed: bool,
+}
+
+impl ContactState {
+    /// No contact at all.
+    pub const NONE: Self = Self { deepest: None, pushed: false };
+
+    /// Touching, or pushed by the solver.
+    pub fn any(&self) -> bool {
+        self.pushed || self.deepest.is_some()
+    }
 }
 
 /// One robot alone in its own world, in the shared frame of [`Regions`] (so that its run is a
@@ -268,5 +307,9 @@ impl Plant for RapierPlant {
 
     fn in_contact(&self) -> bool {
         self.deepest_contact().is_some()
+    }
+
+    fn in_contact_at(&self, clearance: Real) -> bool {
+        self.body.contacts_at(&self.world, clearance).deepest.is_some()
     }
 }

@@ -63,16 +63,33 @@ impl Regions {
         (self.corner(slot) + Vec2::repeat(0.5 * self.side) - centre).map(Real::round)
     }
 
-    /// Whether the world point `p` lies in region `slot`, at least `margin` inside its edges.
-    pub fn holds(&self, slot: usize, p: Vec2, margin: Real) -> bool {
-        let lo = self.corner(slot) + Vec2::repeat(margin);
-        let hi = self.corner(slot) + Vec2::repeat(self.side - margin);
-        p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y
+    /// Region `slot` less `margin` at its edges: the box a point must lie in to be held.
+    pub fn interior(&self, slot: usize, margin: Real) -> Interior {
+        Interior {
+            lo: self.corner(slot) + Vec2::repeat(margin),
+            hi: self.corner(slot) + Vec2::repeat(self.side - margin),
+        }
     }
 
     fn corner(&self, slot: usize) -> Vec2 {
         debug_assert!(slot < self.capacity(), "region {slot} of {}", self.capacity());
         let (i, j) = ((slot % self.per_row) as Real, (slot / self.per_row % self.per_row) as Real);
         Vec2::new(FRAME_MIN + self.side * i, FRAME_MIN + self.side * j)
+    }
+}
+
+/// A region less a margin ([`Regions::interior`]), kept by a robot's slot so that the check
+/// after each step is four comparisons (finding a region's corner divides twice).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interior {
+    lo: Vec2,
+    hi: Vec2,
+}
+
+impl Interior {
+    /// Whether the world point `p` lies inside.
+    #[inline]
+    pub fn holds(&self, p: Vec2) -> bool {
+        p.x >= self.lo.x && p.y >= self.lo.y && p.x <= self.hi.x && p.y <= self.hi.y
     }
 }
