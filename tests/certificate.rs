@@ -1,6 +1,7 @@
 use crate::common::{run, shipped_maps};
 use hybridnav::math::Vec2;
 use hybridnav::paper::action_selection::SelectionRule;
+use hybridnav::scenario::Obstacle;
 use hybridnav::sim::certificate::{Certificate, Verdict};
 use hybridnav::sim::episode::PlantKind;
 use hybridnav::{Config, ControllerKind, Map};
@@ -101,4 +102,20 @@ fn arcs_of_the_kinematic_plant_are_certified_with_their_sagitta() {
     let certified = bent.observe_bent(dt, end.position(), bend);
     assert!(certified <= true_min + 1e-12, "certified {certified} above the arc's {true_min}");
     assert!(true_min - certified <= bend + 1e-12, "certified {certified}, arc {true_min}, sagitta {bend}");
+}
+
+/// What `observe` returns bounds the clearance over the whole step from below, the first step
+/// too (the certificate measures the start when it is built): a robot that starts 5 mm from
+/// an obstacle and backs away 3 mm is told at most 5 mm, not the 8 mm of where it ended. The
+/// episode loop spares rapier's contact check on that bound.
+#[test]
+fn the_first_step_is_bounded_from_its_start_too() {
+    let obstacle = Obstacle::new(0.0, 0.0, 0.02);
+    let rr = 0.035;
+    let start = Vec2::new(0.02 + rr + 0.005, 0.0);
+    let mut certificate = Certificate::new(&[obstacle], rr, 0.001, start);
+    let at_start = certificate.clearance_at(start).0;
+    let reported = certificate.observe(0.01, start + Vec2::new(0.003, 0.0));
+    assert!((at_start - 0.005).abs() < 1e-12, "{at_start}");
+    assert!(reported <= at_start, "reported {reported} over a step that began at {at_start}");
 }
