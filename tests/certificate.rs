@@ -104,9 +104,9 @@ fn arcs_of_the_kinematic_plant_are_certified_with_their_sagitta() {
     assert!(true_min - certified <= bend + 1e-12, "certified {certified}, arc {true_min}, sagitta {bend}");
 }
 
-/// What `observe` returns bounds the clearance over the whole step from below, the first step
-/// too (the certificate measures the start when it is built): a robot that starts 5 mm from
-/// an obstacle and backs away 3 mm is told at most 5 mm, not the 8 mm of where it ended. The
+/// The step floor bounds the clearance over the whole step from below, the first step too
+/// (the certificate measures the start when it is built): a robot that starts 5 mm from an
+/// obstacle and backs away 3 mm is told at most 5 mm, not the 8 mm of where it ended. The
 /// episode loop spares rapier's contact check on that bound.
 #[test]
 fn the_first_step_is_bounded_from_its_start_too() {
@@ -118,4 +118,28 @@ fn the_first_step_is_bounded_from_its_start_too() {
     let reported = certificate.observe(0.01, start + Vec2::new(0.003, 0.0));
     assert!((at_start - 0.005).abs() < 1e-12, "{at_start}");
     assert!(reported <= at_start, "reported {reported} over a step that began at {at_start}");
+    assert!(
+        certificate.step_floor() <= at_start,
+        "floor {} over a step that began at {at_start}",
+        certificate.step_floor()
+    );
+}
+
+/// Where the certificate measures only the obstacles near a step (the Lipschitz bound is
+/// below max(δ, the running minimum)), an obstacle whose box misses the step's is farther
+/// than that threshold, and the step floor claims no more. Here the robot first passes 5 mm
+/// from one obstacle (running minimum 5 mm, threshold δ = 10 mm), then steps 3 mm past
+/// another whose clearance is 10.11 mm at both ends and 10.10 mm halfway, which the swept
+/// pass leaves out: `observe` reports 10.11 mm, the floor at most the true 10.10 mm.
+#[test]
+fn the_step_floor_stays_below_obstacles_the_swept_pass_leaves_out() {
+    let rr = 0.035;
+    let passed = Obstacle::new(-0.2, 0.0, 0.02);
+    let beside = Obstacle::new(0.0, 0.0951, 0.05);
+    let mut certificate = Certificate::new(&[passed, beside], rr, 0.01, Vec2::new(-0.2 + 0.02 + rr + 0.005, 0.0));
+    certificate.observe(0.01, Vec2::new(-0.0015, 0.0));
+    let reported = certificate.observe(0.02, Vec2::new(0.0015, 0.0));
+    let truth = 0.0951 - 0.05 - rr;
+    assert!(reported > truth + 1e-5, "the swept pass measured the obstacle beside the step: {reported}");
+    assert!(certificate.step_floor() <= truth, "floor {} above the true minimum {truth}", certificate.step_floor());
 }

@@ -3,8 +3,7 @@ use hybridnav::math::Pose;
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::paper::robot::WheelSpeeds;
 use hybridnav::scenario::Obstacle;
-use hybridnav::sim::certificate::Certificate;
-use hybridnav::sim::certificate::Verdict;
+use hybridnav::sim::certificate::{Certificate, Verdict};
 use hybridnav::sim::episode::{Outcome, PlantKind};
 use hybridnav::sim::plant::{Plant, RapierPlant, RobotBody};
 use hybridnav::{Config, ControllerKind};
@@ -38,38 +37,46 @@ fn robot_driven_into_an_obstacle_is_stopped_not_tunnelled() {
     }
 }
 
-/// The contact check that the certificate's clearance spares (`RobotBody::contacts_at`, used
-/// by every episode) answers what the full walk of rapier's contact graph answers, at every
-/// step of drives that approach, graze, touch and push into obstacles at speeds up to the
-/// hardware limit, where rapier's speculative contacts reach farthest.
+/// The contact check that the certificate's clearance spares
+/// (`RobotBody::contacts_given_clearance`, used by every episode) answers what the full walk
+/// of rapier's contact graph answers, at every step of drives that approach, graze, touch
+/// and push into obstacles at speeds up to the hardware limit (where rapier's speculative
+/// contacts reach farthest) and then back off slowly (while rapier may recycle a pair's
+/// contacts), with the default δ and with a δ below the contact reach (where the certificate
+/// measures only the obstacles near a step).
 #[test]
 fn contact_check_spared_by_the_clearance_equals_the_full_walk() {
-    let config = Config::default();
-    let (rr, dt) = (config.robot.body_radius, config.plant.time_step);
+    let (rr, dt) = (Config::default().robot.body_radius, Config::default().plant.time_step);
     let obstacles = [Obstacle::new(0.20, 0.0, 0.02), Obstacle::new(0.21, 0.085, 0.03), Obstacle::new(0.05, -0.1, 0.02)];
     let (mut pushed, mut free, mut touching) = (0, 0, 0);
-    for speed in [0.05, 0.15, config.robot.wheel_speed_max, 1.0] {
-        for heading in [-0.3, 0.0, 0.2, 0.45] {
-            let start = Pose::new(0.0, 0.0, heading);
-            let (mut world, body) = RobotBody::alone(&config, start, &obstacles);
-            let mut certificate = Certificate::new(&obstacles, rr, config.selection.safety_margin, start.position());
-            for step in 1..=200 {
-                let pose = body.pose(&world);
-                let _ = body.actuate(&mut world, pose.heading.sin_cos(), WheelSpeeds { right: speed, left: speed });
-                world.step();
-                let clearance = certificate.observe(step as f64 * dt, body.pose(&world).position());
-                let full = body.contacts(&world);
-                assert_eq!(body.contacts_at(&world, clearance), full, "{speed} m/s, heading {heading}, step {step}");
-                pushed += usize::from(full.pushed);
-                if full.any() {
-                    touching += 1;
-                } else {
-                    free += 1;
+    for delta in [Config::default().selection.safety_margin, 0.002] {
+        let mut config = Config::default();
+        config.selection.safety_margin = delta;
+        for speed in [0.05, 0.15, config.robot.wheel_speed_max, 1.0] {
+            for heading in [-0.3, 0.0, 0.2, 0.45] {
+                let start = Pose::new(0.0, 0.0, heading);
+                let (mut world, body) = RobotBody::alone(&config, start, &obstacles);
+                let mut certificate = Certificate::new(&obstacles, rr, delta, start.position());
+                for step in 1..=260 {
+                    let wheel = if step <= 200 { speed } else { -0.02 };
+                    let pose = body.pose(&world);
+                    let _ = body.actuate(&mut world, pose.heading.sin_cos(), WheelSpeeds { right: wheel, left: wheel });
+                    world.step();
+                    certificate.observe(step as f64 * dt, body.pose(&world).position());
+                    let full = body.contacts(&world);
+                    let spared = body.contacts_given_clearance(&world, certificate.step_floor());
+                    assert_eq!(spared, full, "δ {delta}, {speed} m/s, heading {heading}, step {step}");
+                    pushed += usize::from(full.pushed);
+                    if full.any() {
+                        touching += 1;
+                    } else {
+                        free += 1;
+                    }
                 }
             }
         }
     }
-    assert!(pushed > 100 && free > 1000 && touching > 100, "pushed {pushed}, free {free}, touching {touching}");
+    assert!(pushed > 200 && free > 2000 && touching > 200, "pushed {pushed}, free {free}, touching {touching}");
 }
 
 /// The plant follows eq. (1) when nothing is in the way: a straight command drives straight.

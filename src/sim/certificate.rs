@@ -87,6 +87,8 @@ pub struct Certificate {
     /// The largest |x| + |y| + r of an obstacle, plus Rr: the scale of [`rounding_allowance`].
     extent: Real,
     prev: (Real, Vec2, Real),
+    /// A lower bound of the clearance over the last step observed ([`Certificate::step_floor`]).
+    step_floor: Real,
     nearest: Nearest,
     report: CertificateReport,
 }
@@ -133,6 +135,7 @@ impl Certificate {
             max_obstacle_radius: obstacles.iter().map(|o| o.radius).fold(0.0, Real::max),
             extent: obstacles.iter().map(|o| l1_norm(o.centre()) + o.radius).fold(0.0, Real::max) + body_radius,
             prev: (0.0, start, Real::INFINITY),
+            step_floor: Real::INFINITY,
             nearest: Nearest::NONE,
             report: CertificateReport {
                 verdict: Verdict::Clear,
@@ -275,7 +278,8 @@ impl Certificate {
     /// Certifies the straight motion of the robot centre from the previous position to `p1`
     /// reached at `t1` (rapier integrates a step at constant velocity, and the clearance of
     /// a ball does not depend on its rotation). Returns the exact minimum clearance over the
-    /// interval when it could be below δ or below the run's minimum, else a lower bound.
+    /// interval when it is below max(δ, the run's minimum); otherwise a lower bound, or the
+    /// minimum over the obstacles near the step ([`Certificate::step_floor`] bounds it).
     ///
     /// # Behavior
     /// Clearance is 1-Lipschitz in the centre, so over a path of length s it stays above
@@ -300,7 +304,8 @@ impl Certificate {
         let threshold = self.safety_margin.max(self.report.min_clearance);
         if bound >= threshold {
             self.record_min(c1, t1, i1);
-            return bound.min(c1);
+            self.step_floor = bound.min(c1);
+            return self.step_floor;
         }
         let (mut lowest, mut lowest_s, mut lowest_i) = (c1, 1.0, i1);
         let reach = GlamVec2::splat(self.body_radius + threshold.max(0.0) + bend);
@@ -325,6 +330,8 @@ impl Certificate {
         }
         let time = t0 + (t1 - t0) * lowest_s;
         self.record_min(lowest, time, lowest_i);
+        // An obstacle whose box misses the swept box stays farther than the threshold.
+        self.step_floor = lowest.min(threshold);
         if lowest < self.safety_margin {
             self.report.margin_violation_steps += 1;
             if self.report.verdict == Verdict::Clear {
@@ -373,6 +380,14 @@ impl Certificate {
         if self.report.contact.is_none() {
             self.report.contact = Some(Contact { time, obstacle, x: at.x, y: at.y });
         }
+    }
+
+    /// A lower bound of the clearance over the whole of the last step observed (its start
+    /// included): what [`Certificate::observe_bent`] returned, or less where it measured only
+    /// the obstacles near the step (the others stay beyond max(δ, the running minimum)).
+    /// ∞ before the first step.
+    pub fn step_floor(&self) -> Real {
+        self.step_floor
     }
 
     /// The clearance at the last point observed (exact, as [`Certificate::clearance_at`]

@@ -245,8 +245,8 @@ where
 
     /// Certifies and measures the step the plant just made to `next`; `bend` bounds how far
     /// its path left the straight segment, `in_contact` is the plant's own contact report,
-    /// asked with the step's certified clearance (a lower bound over the step: see
-    /// [`Plant::in_contact_at`]). Returns the step's record for an observer.
+    /// asked with [`ClosedLoop::step_floor`] (see [`Plant::in_contact_given_clearance`]).
+    /// Returns the step's record for an observer.
     #[inline]
     pub fn advance(&mut self, next: Pose, bend: Real, in_contact: impl FnOnce(Real) -> bool) -> StepRecord {
         let control = self.pending.take().expect("advance follows a command");
@@ -254,13 +254,19 @@ where
         let time = self.steps as Real * self.dt;
         self.path_length += (next.position() - self.pose.position()).norm();
         let clearance = self.certificate.observe_bent(time, next.position(), bend);
-        if in_contact(clearance) {
+        if in_contact(self.certificate.step_floor()) {
             self.certificate.note_plant_contact(time, next.position());
         }
         let record = StepRecord { time: time - self.dt, pose: self.pose, control, clearance };
         self.last = Some(control);
         self.pose = next;
         record
+    }
+
+    /// A lower bound of the robot's clearance over the whole of the last step, its start
+    /// included ([`Certificate::step_floor`]).
+    pub fn step_floor(&self) -> Real {
+        self.certificate.step_floor()
     }
 
     /// The run's metrics; `wall_ms` is the wall-clock time the driver spent on it.

@@ -267,7 +267,7 @@ fn drive<P: Plant>(
     while let Some(wheels) = run.command() {
         plant.step_facing(wheels, run.heading_trig());
         let next = plant.pose();
-        let record = run.advance(next, plant.bend(run.pose(), next), |clearance| plant.in_contact_at(clearance));
+        let record = run.advance(next, plant.bend(run.pose(), next), |floor| plant.in_contact_given_clearance(floor));
         observe(&record);
     }
     run.finish(began.elapsed().as_secs_f64() * 1e3)

@@ -21,6 +21,7 @@
 
 use crate::config::Config;
 use crate::controller::{Controller, ControllerKind};
+use crate::math::Real;
 use crate::scenario::map::Map;
 use crate::sim::closed_loop::ClosedLoop;
 use crate::sim::episode::{EpisodeResult, RunSettings, run_map};
@@ -33,7 +34,7 @@ use std::time::Instant;
 
 // NOTE: a robot at least this far inside its region cannot touch another region's obstacles,
 // which keep half a metre from their region's edge.
-const REGION_MARGIN: f64 = 0.25;
+const REGION_MARGIN: Real = 0.25;
 
 /// One episode in the world: its body, its loop, its share of the wall clock.
 struct Slot<'a> {
@@ -112,16 +113,12 @@ pub fn run_shared<'a>(
             let inside = slot.interior.holds(centre);
             // The certificate first: its clearance over the step spares the contact graph's
             // walk when no contact point can exist. A tainted run is discarded, so advancing
-            // it first changes nothing.
-            let mut touched = false;
-            if inside {
-                let body = &slot.body;
+            // it first changes nothing, and a shared run reports no contact of its own.
+            let touched = inside && {
                 // rapier moves a body straight within a step: no bend.
-                let _ = slot.run.advance(next_pose, 0.0, |clearance| {
-                    touched = body.contacts_at(&world, clearance).any();
-                    false
-                });
-            }
+                let _ = slot.run.advance(next_pose, 0.0, |_| false);
+                slot.body.contacts_given_clearance(&world, slot.run.step_floor()).any()
+            };
             let ended = if touched || !inside {
                 // A contact solved beside other robots' may differ from the lone solve, and a
                 // robot out of its region is out of the frame's promise: run it alone.

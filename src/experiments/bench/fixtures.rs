@@ -242,8 +242,8 @@ impl crate::sim::Plant for Recorder {
     fn in_contact(&self) -> bool {
         self.plant.in_contact()
     }
-    fn in_contact_at(&self, clearance: Real) -> bool {
-        self.plant.in_contact_at(clearance)
+    fn in_contact_given_clearance(&self, floor: Real) -> bool {
+        self.plant.in_contact_given_clearance(floor)
     }
 }
 

@@ -97,11 +97,11 @@ pub trait Plant {
         false
     }
 
-    /// [`Plant::in_contact`] for the step just made, given a lower bound of the robot's
-    /// clearance over it (the certificate's): a plant whose contacts need the robot within
-    /// some distance of an obstacle answers `false` beyond it without looking.
-    fn in_contact_at(&self, clearance: Real) -> bool {
-        let _ = clearance;
+    /// [`Plant::in_contact`] for the step just made, given `floor`, a lower bound of the
+    /// robot's clearance over the whole step (the certificate's): a plant whose contacts need
+    /// the robot within some distance of an obstacle answers `false` beyond it without looking.
+    fn in_contact_given_clearance(&self, floor: Real) -> bool {
+        let _ = floor;
         self.in_contact()
     }
 

@@ -28,7 +28,7 @@ pub struct RobotBody {
     max_dlat: Real,
     velocity_resolution: Real,
     /// Beyond this clearance over a step rapier made no contact point \[m\]: see
-    /// [`RobotBody::contacts_at`].
+    /// [`RobotBody::contacts_given_clearance`].
     contact_reach: Real,
 }
 
@@ -78,12 +78,18 @@ impl RobotBody {
             .soft_ccd_prediction(p.soft_ccd_distance);
         let collider = ColliderBuilder::ball(rr).mass(p.mass).friction(0.0).restitution(0.0);
         let (robot, robot_collider) = world.insert(body, collider);
-        // NOTE: rapier's narrow phase makes contact points only within its effective
+        // NOTE: rapier's narrow phase runs once a step, before the solve (no CCD substeps:
+        // `max_ccd_substeps` ≤ 1), and makes contact points only within its effective
         // prediction distance, max(prediction distance, dt·|v|) with v clamped to the soft-CCD
-        // distance per step (colliders without contact skin); the allowance covers the
-        // rounding of world against map coordinates many times over.
-        let prediction = world.integration_parameters.prediction_distance();
-        let contact_reach = prediction.max(p.soft_ccd_distance) * (1.0 + 1e-6) + 1e-9;
+        // distance per step (colliders without contact skin, no soft bodies, fixed
+        // obstacles); a recycled pair keeps its points while the pose drifts up to the
+        // recycle distance. The allowance covers the rounding of world against map
+        // coordinates many times over.
+        let params = &world.integration_parameters;
+        debug_assert!(params.max_ccd_substeps <= 1, "contacts found at CCD substeps leave the step's chord");
+        let recycled = if params.contact_recycling { params.contact_recycle_distance() } else { 0.0 };
+        let reach = params.prediction_distance().max(p.soft_ccd_distance) + recycled;
+        let contact_reach = reach * (1.0 + 1e-6) + 1e-9;
         Self {
             robot,
             robot_collider,
@@ -124,18 +130,14 @@ impl RobotBody {
         self.pose_and_world_position(world).0
     }
 
-    /// [`RobotBody::pose`] and [`RobotBody::world_position`] from one look-up of the body.
+    /// [`RobotBody::pose`] and the centre in world coordinates (the map's plus the offset),
+    /// from one look-up of the body.
     #[inline]
     pub fn pose_and_world_position(&self, world: &PhysicsWorld) -> (Pose, Vec2) {
         let body = &world.bodies[self.robot];
         let centre = from_glam(body.translation());
         let t = centre - self.offset;
         (Pose::new(t.x, t.y, body.rotation().angle()), centre)
-    }
-
-    /// The centre in world coordinates (the map's plus the offset).
-    pub fn world_position(&self, world: &PhysicsWorld) -> Vec2 {
-        from_glam(world.bodies[self.robot].translation())
     }
 
     /// The body's linear velocity \[m/s\] and turn rate \[rad/s\].
@@ -195,15 +197,14 @@ impl RobotBody {
     }
 
     /// [`RobotBody::contacts`] after a step over which the robot's clearance stayed at least
-    /// `clearance` (the certificate's lower bound, in map coordinates): no contact beyond the
-    /// reach of rapier's contact points, without looking.
+    /// `floor` (the certificate's lower bound over the step, its start included, in map
+    /// coordinates): no contact beyond the reach of rapier's contact points, without looking.
     ///
-    /// rapier finds contacts along the step (at its start, and at CCD substeps on the way),
-    /// so a clearance kept over the whole step beyond that reach leaves no point to push or
-    /// touch. The answer is [`RobotBody::contacts`]' either way.
+    /// rapier finds the step's contacts at its start, so a clearance kept beyond that reach
+    /// leaves no point to push or touch. The answer is [`RobotBody::contacts`]' either way.
     #[inline]
-    pub fn contacts_at(&self, world: &PhysicsWorld, clearance: Real) -> ContactState {
-        if clearance > self.contact_reach { ContactState::NONE } else { self.contacts(world) }
+    pub fn contacts_given_clearance(&self, world: &PhysicsWorld, floor: Real) -> ContactState {
+        if floor > self.contact_reach { ContactState::NONE } else { self.contacts(world) }
     }
 
     /// See [`ContactState::deepest`].
@@ -309,7 +310,7 @@ impl Plant for RapierPlant {
         self.deepest_contact().is_some()
     }
 
-    fn in_contact_at(&self, clearance: Real) -> bool {
-        self.body.contacts_at(&self.world, clearance).deepest.is_some()
+    fn in_contact_given_clearance(&self, floor: Real) -> bool {
+        self.body.contacts_given_clearance(&self.world, floor).deepest.is_some()
     }
 }
