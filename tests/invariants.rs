@@ -226,4 +226,23 @@ fn the_selection_watch_changes_no_result() {
         }
     }
     assert!(watched > 40, "the watch was seldom in use at the end of a run ({watched} of 60): the test tests little");
+    // The shipped BARN worlds (200–320 obstacles): selection walks its grid there, and the
+    // watch measures every obstacle when it starts.
+    let config = Config::default();
+    let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
+    let mut big_watched = 0;
+    let barn = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("maps/barn");
+    let mut worlds: Vec<_> = std::fs::read_dir(barn).expect("maps/barn").map(|e| e.expect("an entry").path()).collect();
+    worlds.retain(|p| p.extension().is_some_and(|e| e == "ron"));
+    for path in worlds {
+        let map = Map::load(&path, config.robot.body_radius).expect("a shipped BARN world");
+        assert!(map.obstacles.len() > hybridnav::controller::SCAN_LIMIT, "{}: a small BARN world", path.display());
+        let mut with = HybridController::new(&config, ControllerKind::Hybrid);
+        let mut without = HybridController::new(&config, ControllerKind::Hybrid).without_watches();
+        let a = run_with(&map, &settings, &mut with, |_| {});
+        let b = run_with(&map, &settings, &mut without, |_| {});
+        assert_eq!(deterministic(a), deterministic(b), "{}", path.display());
+        big_watched += usize::from(with.selection_watch().is_some());
+    }
+    assert!(big_watched >= 6, "the watch was seldom in use on the BARN worlds ({big_watched} of 12)");
 }

@@ -15,7 +15,7 @@ pub use obstacle_set::{ObstacleSet, SCAN_LIMIT};
 pub use pid_tracker::{PidParams, PidState, Tracker, TrackingParams, pid_law};
 pub use sensing::SensingParams;
 pub use spatial_grid::{CellBlock, SpatialGrid};
-pub use watch::{FilterWatch, SelectionWatch, WATCH_CAPACITY, WATCH_REACH};
+pub use watch::{FilterWatch, SelectionWatch, WATCH_CAPACITY, WATCH_MAP_LIMIT, WATCH_REACH};
 
 use crate::config::Config;
 use crate::extensions::{ClusterLatch, Extensions, FollowStep, Following, GateState, LagModel, Progress};

@@ -5,7 +5,7 @@ use super::SpatialGrid;
 use super::clusters::overlap_components;
 use crate::config::Config;
 use crate::extensions::{SafetyFilter, Urgency, urgent_depth};
-use crate::math::{Real, Vec2};
+use crate::math::{Real, Vec2, l1_norm};
 use crate::paper::action_selection::{Annoyance, SelectionRule, annoyance, nearest_annoying};
 use crate::scenario::{Map, Obstacle};
 
@@ -23,6 +23,8 @@ pub struct ObstacleSet {
     safety: Option<SafetyFilter>,
     /// Body radius plus the sensing range (∞ when unlimited).
     sensed_gap: Real,
+    /// The largest |x| + |y| + Rc of an obstacle: the scale of its rounding allowances.
+    extent: Real,
 }
 
 impl ObstacleSet {
@@ -47,7 +49,10 @@ impl ObstacleSet {
             let lag = f.lag(config.disturbance.actuator_lag);
             SafetyFilter::new(&map.obstacles, rr, (f.floor, f.rate, lag), wheel_base, top_speed)
         });
+        let extent =
+            map.obstacles.iter().zip(&convergence_radii).map(|(o, rc)| l1_norm(o.centre()) + rc).fold(0.0, Real::max);
         Self {
+            extent,
             grid: SpatialGrid::new(&centres, &reaches),
             clusters: overlap_components(&centres, &convergence_radii),
             obstacles: map.obstacles.clone(),
@@ -63,6 +68,11 @@ impl ObstacleSet {
     /// The CBF speed limit, when enabled.
     pub fn safety_filter(&self) -> Option<&SafetyFilter> {
         self.safety.as_ref()
+    }
+
+    /// The largest |x| + |y| + Rc of an obstacle (for rounding allowances).
+    pub fn extent(&self) -> Real {
+        self.extent
     }
 
     /// The obstacles.

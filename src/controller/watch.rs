@@ -18,7 +18,6 @@
 //! step's controller work), is skipped; its last measurement bounds the clearances since.
 
 use super::ObstacleSet;
-use super::obstacle_set::SCAN_LIMIT;
 use crate::extensions::SafetyFilter;
 use crate::math::{Real, Vec2, distance_to_segment, l1_norm, rounding_allowance};
 use crate::paper::action_selection::SelectionRule;
@@ -26,6 +25,10 @@ use crate::paper::robot::WheelSpeeds;
 
 /// The most obstacles a watch keeps (more near (l) and selection tests them all).
 pub const WATCH_CAPACITY: usize = 16;
+
+/// Maps of up to this many obstacles are watched: a watch's start measures every obstacle,
+/// which on the 300-obstacle BARN worlds still costs less than the selections it spares.
+pub const WATCH_MAP_LIMIT: usize = 512;
 
 /// Obstacles whose slack is at most this \[m\] are watched; the watch holds while (l) moves
 /// less than the others' smallest slack.
@@ -45,23 +48,20 @@ pub struct SelectionWatch {
 
 impl SelectionWatch {
     /// The watch for the robot at `robot` bound for `aim`; `None` when more than
-    /// [`WATCH_CAPACITY`] obstacles are near (l), or the map is too big to measure each time.
+    /// [`WATCH_CAPACITY`] obstacles are near (l), or the map has more than [`WATCH_MAP_LIMIT`].
     pub fn start(obstacles: &ObstacleSet, rule: SelectionRule, robot: Vec2, aim: Vec2) -> Option<Self> {
-        if obstacles.len() > SCAN_LIMIT {
+        if obstacles.len() > WATCH_MAP_LIMIT {
             return None;
         }
         let margin = match rule {
             SelectionRule::Proposed => 0.0,
             SelectionRule::Standard => obstacles.detection_margin().max(0.0),
         };
-        let (mut watched, mut len, mut radius) = ([0; WATCH_CAPACITY], 0, Real::INFINITY);
-        let scale = l1_norm(robot) + l1_norm(aim) + margin;
+        let (mut watched, mut len, mut slack_min) = ([0; WATCH_CAPACITY], 0, Real::INFINITY);
         for (i, o) in obstacles.obstacles().iter().enumerate() {
-            let rc = obstacles.convergence_radius(i);
-            let slack = distance_to_segment(o.centre(), robot, aim) - rc - margin;
+            let slack = distance_to_segment(o.centre(), robot, aim) - obstacles.convergence_radius(i) - margin;
             if slack > WATCH_REACH {
-                // Less a margin above the rounding of D here and in the rules' own formulas.
-                radius = radius.min(slack - rounding_allowance(scale + l1_norm(o.centre()) + rc));
+                slack_min = slack_min.min(slack);
             } else if len < WATCH_CAPACITY {
                 watched[len] = i as u32;
                 len += 1;
@@ -69,6 +69,10 @@ impl SelectionWatch {
                 return None;
             }
         }
+        // Less a margin above the rounding of D here and in the rules' own formulas, at the
+        // scale of the farthest obstacle (the allowance grows with the scale).
+        let scale = l1_norm(robot) + l1_norm(aim) + margin + obstacles.extent();
+        let radius = (slack_min - rounding_allowance(scale)).max(0.0);
         Some(Self { robot, aim, radius_squared: radius * radius, watched, len, set_len: obstacles.len() })
     }
 
