@@ -26,6 +26,7 @@ use crate::controller::SpatialGrid;
 use crate::math::{ParamError, Real, Vec2, check_non_negative, check_positive, l1_norm, rounding_allowance};
 use crate::paper::robot::WheelSpeeds;
 use crate::scenario::Obstacle;
+use crate::scenario::clearance_scale;
 use serde::{Deserialize, Serialize};
 
 /// Switch, floor ε and rate α.
@@ -143,7 +144,7 @@ impl SafetyFilter {
             top_speed,
             wheel_base,
             unvisited_clearance: floor + look,
-            extent: bodies.iter().map(|o| l1_norm(o.centre()) + o.radius).fold(0.0, Real::max) + body_radius,
+            extent: clearance_scale(bodies, body_radius),
         }
     }
 

@@ -9,4 +9,4 @@ mod obstacle;
 pub use clutter::{ClutterSpec, Density, generate};
 pub use map::{Map, Point};
 pub use map_set::MapSet;
-pub use obstacle::Obstacle;
+pub use obstacle::{Obstacle, clearance_scale};

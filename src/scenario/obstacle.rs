@@ -1,6 +1,6 @@
 //! Circular obstacles (§3.2: "the obstacle is considered as a circle").
 
-use crate::math::{Real, Vec2};
+use crate::math::{Real, Vec2, l1_norm};
 use serde::{Deserialize, Serialize};
 
 /// A circular obstacle: centre Cᵢ and radius Roᵢ \[m\].
@@ -35,4 +35,11 @@ impl Obstacle {
     pub fn convergence_radius(&self, body_radius: Real, safety_margin: Real) -> Real {
         body_radius + self.radius + safety_margin
     }
+}
+
+/// The largest |x| + |y| + Ro of `obstacles` plus `body_radius` (0 plus it for none): the
+/// coordinate scale of a clearance between the robot and any of them, for
+/// [`crate::math::rounding_allowance`].
+pub fn clearance_scale(obstacles: &[Obstacle], body_radius: Real) -> Real {
+    obstacles.iter().map(|o| l1_norm(o.centre()) + o.radius).fold(0.0, Real::max) + body_radius
 }

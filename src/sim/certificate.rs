@@ -4,6 +4,7 @@
 use crate::math::glam_boundary::to_glam;
 use crate::math::{Real, Vec2, closest_on_segment, l1_norm, rounding_allowance};
 use crate::scenario::Obstacle;
+use crate::scenario::clearance_scale;
 use parry2d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry2d_f64::math::{Pose as GlamPose, Vector as GlamVec2};
 use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
@@ -133,7 +134,7 @@ impl Certificate {
             body_radius,
             safety_margin,
             max_obstacle_radius: obstacles.iter().map(|o| o.radius).fold(0.0, Real::max),
-            extent: obstacles.iter().map(|o| l1_norm(o.centre()) + o.radius).fold(0.0, Real::max) + body_radius,
+            extent: clearance_scale(obstacles, body_radius),
             prev: (0.0, start, Real::INFINITY),
             step_floor: Real::INFINITY,
             nearest: Nearest::NONE,
@@ -202,7 +203,7 @@ impl Certificate {
         self.nearest = match index {
             Some(index) => {
                 let second = second.unwrap_or_else(|| self.second_by_bvh(p, best, index));
-                let gap = second - best - 2.0 * rounding_allowance(l1_norm(p) + self.extent);
+                let gap = second - best - 2.0 * self.allowance_at(p);
                 Nearest { index, gap, travel: 0.0 }
             }
             None => Nearest::NONE,
@@ -210,11 +211,17 @@ impl Certificate {
         (best, index)
     }
 
+    /// The rounding allowance of a clearance measured with the robot at `p`.
+    #[inline]
+    fn allowance_at(&self, p: Vec2) -> Real {
+        rounding_allowance(l1_norm(p) + self.extent)
+    }
+
     /// A lower bound of the second smallest clearance at `p`, from the BVH, where obstacle
     /// `index` has the smallest, `best`: exact among the obstacles whose box meets the box
     /// within [`NEAREST_WINDOW`] of that clearance, and the window when none does.
     fn second_by_bvh(&self, p: Vec2, best: Real, index: usize) -> Real {
-        let allowance = rounding_allowance(l1_norm(p) + self.extent);
+        let allowance = self.allowance_at(p);
         let half = GlamVec2::splat((best + NEAREST_WINDOW).max(0.0) + self.body_radius + allowance);
         let around = Aabb::new(to_glam(p) - half, to_glam(p) + half);
         self.bvh
@@ -230,7 +237,7 @@ impl Certificate {
     #[inline]
     fn separation_scan(&self, p: Vec2) -> Option<(Real, Option<usize>, Real)> {
         let rr = self.body_radius;
-        let allowance = rounding_allowance(l1_norm(p) + self.extent);
+        let allowance = self.allowance_at(p);
         let (mut best, mut best_index, mut second) = (Real::INFINITY, None, Real::INFINITY);
         for (i, o) in self.obstacles.iter().enumerate() {
             // A slack far above rounding: a skipped obstacle is apart and farther.
