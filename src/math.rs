@@ -29,6 +29,36 @@ pub fn wrap_angle(angle: Real) -> Real {
     if wrapped <= -PI { wrapped + TAU } else { wrapped }
 }
 
+/// atan2(y, x) \[rad\], from the `libm` crate (musl's, in Rust) rather than the platform's C
+/// library: a quarter cheaper than glibc's, and the same bits on every platform.
+#[inline]
+pub fn atan2(y: Real, x: Real) -> Real {
+    libm::atan2(y, x)
+}
+
+/// atan(x) \[rad\], from the `libm` crate (see [`atan2`]).
+#[inline]
+pub fn atan(x: Real) -> Real {
+    libm::atan(x)
+}
+
+/// The angle from the heading (sin α, cos α) to the direction of `v`, in (−π, π]:
+/// wrap(atan2(vy, vx) − α), as atan2(h × v, h · v) with neither angle formed.
+///
+/// # Example
+/// ```
+/// use hybridnav::math::{angle_from, Vec2};
+/// let a: f64 = 0.3;
+/// let phi = angle_from(a.sin_cos(), Vec2::new(0.0, 2.0));
+/// assert!((phi - (std::f64::consts::FRAC_PI_2 - 0.3)).abs() < 1e-15);
+/// ```
+#[inline]
+pub fn angle_from((sin, cos): (Real, Real), v: Vec2) -> Real {
+    let angle = atan2(cos * v.y - sin * v.x, cos * v.x + sin * v.y);
+    // atan2 gives −π for a −0 numerator; wrap_angle's interval ends at +π.
+    if angle == -std::f64::consts::PI { std::f64::consts::PI } else { angle }
+}
+
 /// Robot pose p = (x, y, α) of eq. (1): position \[m\] and heading α \[rad\].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

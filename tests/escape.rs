@@ -279,7 +279,7 @@ fn behind_an_actuator_lag_the_escape_frees_the_robot_without_contact() {
 fn the_virtual_target_waits_for_a_robot_held_back() {
     let mut config = Config::default();
     let spec = hybridnav::scenario::ClutterSpec::new(30, hybridnav::scenario::Density::Dense, &config);
-    let scene = hybridnav::scenario::clutter::generate(11524507116403575597, &spec).expect("generates");
+    let scene = hybridnav::scenario::clutter::generate(11268278098134814916, &spec).expect("generates");
     let waiting = run(&scene, &config);
     assert_eq!(waiting.outcome, Outcome::Reached, "{waiting:?}");
     config.extensions.boundary_escape.max_lead = 1e9;

@@ -27,7 +27,7 @@ fn figures_11_12_tracking_errors_converge_and_stay() {
     let gains = SlidingModeParams::default();
     let wheel_base = 0.053;
     let dt = 0.01;
-    let first = TrackingError::new(pose, target, lc.reference(target).heading);
+    let first = TrackingError::new(pose, target, lc.reference(target).heading());
     assert!(
         (first.x_e + 0.35).abs() < 1e-9 && (first.y_e - 0.35).abs() < 1e-9 && (first.alpha_e + 0.02).abs() < 0.03,
         "{first:?}"
@@ -35,7 +35,7 @@ fn figures_11_12_tracking_errors_converge_and_stay() {
     let mut settled_at = None;
     for step in 0..4000 {
         let r = lc.reference(target);
-        let e = TrackingError::new(pose, target, r.heading);
+        let e = TrackingError::new(pose, target, r.heading());
         let small = e.x_e.abs() < 0.01 && e.y_e.abs() < 0.01 && e.alpha_e.abs() < 0.02;
         match (settled_at, small) {
             (None, true) => settled_at = Some(step),
@@ -72,7 +72,7 @@ fn lyapunov_run(config: &Config, direction: Direction, entry: f64, settle: f64) 
     let cycle = LimitCycle::new(obstacle.centre(), rc, direction, &config.limit_cycle);
     // On the circle at angle −π/2 from the centre; the tangent there points along ±x.
     let start = Vec2::new(0.0, -rc);
-    let tangent = cycle.reference(start).heading;
+    let tangent = cycle.reference(start).heading();
     let pose = Pose::new(start.x, start.y, tangent + entry);
     let mut plant = RapierPlant::new(config, pose, &[obstacle]);
     let mut controller = HybridController::new(config, ControllerKind::Hybrid);
@@ -140,7 +140,7 @@ proptest! {
     #[test]
     fn reaching_law_drives_s2_to_the_surface((ye, vr, kappa) in on_surface_state(), alpha_e in -1.5f64..1.5) {
         let gains = SlidingModeParams::default();
-        let r = Reference { velocity: Vec2::new(vr, 0.0), speed: vr, heading: 0.0, turn_rate: 0.0, accel: 0.0 };
+        let r = Reference { velocity: Vec2::new(vr, 0.0), speed: vr, turn_rate: 0.0, accel: 0.0 };
         let e = TrackingError { x_e: 0.0, y_e: ye, alpha_e };
         let (v, w) = sliding_mode_law(e, &r, &gains, kappa);
         let rate = error_rate(e, &r, v, w);
@@ -151,4 +151,57 @@ proptest! {
         prop_assert!((s2_rate - expected).abs() < 1e-9, "ṡ2 = {s2_rate}, expected {expected}");
         prop_assert!(s2 * s2_rate <= 0.0);
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    /// The control step forms neither αr nor α: eq. (13)'s αe from the heading's (sin, cos)
+    /// and the reference velocity is wrap(αr − α), and its (sin, cos) are αe's, on every
+    /// side of the ±π seam.
+    #[test]
+    fn tracking_from_the_heading_trig_is_eq_13(
+        heading in -3.2f64..3.2,
+        along in -3.2f64..3.2,
+        speed in 1e-6f64..1.0,
+        (dx, dy) in (-0.2f64..0.2, -0.2f64..0.2),
+    ) {
+        let pose = Pose::new(0.1, -0.3, heading);
+        let velocity = Vec2::new(along.cos(), along.sin()) * speed;
+        let r = Reference { velocity, speed, turn_rate: 0.0, accel: 0.0 };
+        let at = pose.position() + Vec2::new(dx, dy);
+        let (e, (sin_e, cos_e)) = TrackingError::tracking(pose, heading.sin_cos(), at, &r);
+        let expected = TrackingError::new(pose, at, r.heading());
+        prop_assert!((e.x_e - expected.x_e).abs() < 1e-15 && (e.y_e - expected.y_e).abs() < 1e-15);
+        // The same angle, wrapped to (−π, π]: across the seam compare the difference.
+        let gap = hybridnav::math::wrap_angle(e.alpha_e - expected.alpha_e);
+        prop_assert!(gap.abs() < 1e-12, "{} against {}", e.alpha_e, expected.alpha_e);
+        prop_assert!(e.alpha_e > -std::f64::consts::PI && e.alpha_e <= std::f64::consts::PI);
+        prop_assert!((sin_e - e.alpha_e.sin()).abs() < 1e-12 && (cos_e - e.alpha_e.cos()).abs() < 1e-12);
+    }
+
+    /// φ of eq. (3) from the heading's (sin, cos) is wrap(θt − α).
+    #[test]
+    fn bearing_from_the_heading_trig_is_eq_3(heading in -3.2f64..3.2, (tx, ty) in (-1.0f64..1.0, -1.0f64..1.0)) {
+        use hybridnav::paper::attraction::TargetInputs;
+        let pose = Pose::new(0.05, 0.02, heading);
+        let target = Vec2::new(tx, ty);
+        let inputs = TargetInputs::facing(pose.position(), heading.sin_cos(), target);
+        let to = target - pose.position();
+        let phi = hybridnav::math::wrap_angle(to.y.atan2(to.x) - heading);
+        prop_assert!(hybridnav::math::wrap_angle(inputs.bearing - phi).abs() < 1e-12, "{} against {phi}", inputs.bearing);
+        prop_assert!((inputs.distance - to.norm()).abs() < 1e-15);
+    }
+}
+
+/// Where the field vanishes the reference heading is 0 (eq. (12) has no direction there),
+/// as it was when αr was formed: αe = wrap(−α).
+#[test]
+fn tracking_a_still_reference_takes_its_heading_as_zero() {
+    let pose = Pose::new(0.0, 0.0, 2.5);
+    let r = Reference { velocity: Vec2::zeros(), speed: 0.0, turn_rate: 0.0, accel: 0.0 };
+    let (e, (s, c)) = TrackingError::tracking(pose, pose.heading.sin_cos(), Vec2::new(0.01, 0.0), &r);
+    assert_eq!(e.alpha_e, -2.5);
+    assert_eq!((s, c), (-2.5f64).sin_cos());
+    assert_eq!(e, TrackingError::new(pose, Vec2::new(0.01, 0.0), r.heading()));
 }

@@ -261,7 +261,7 @@ impl HybridController {
         dt: Real,
     ) -> ControlOutput {
         if self.kind == ControllerKind::Fuzzy {
-            return self.behaviour_step(pose, target, dt);
+            return self.behave(pose, Some((sin, cos)), target, dt);
         }
         let heading = Vec2::new(cos, sin);
         self.update_selection(pose.position(), heading, target, obstacles, dt);
@@ -293,7 +293,9 @@ impl HybridController {
         let x = &self.extensions;
         match self.avoidance.as_mut() {
             None => {
-                let inputs = x.far_field_turning.apply(TargetInputs::new(pose, target), &self.fuzzy);
+                let trig = heading_trig.unwrap_or_else(|| pose.heading.sin_cos());
+                let inputs =
+                    x.far_field_turning.apply(TargetInputs::facing(pose.position(), trig, target), &self.fuzzy);
                 ControlOutput {
                     wheels: self.attraction.command_for(inputs),
                     mode: Mode::Attraction,
@@ -307,8 +309,7 @@ impl HybridController {
                 let reference = active.cycle.reference(active.virtual_target);
                 let field_here = reference.velocity;
                 let trig = heading_trig.unwrap_or_else(|| pose.heading.sin_cos());
-                let error = TrackingError::with_heading_trig(pose, trig, active.virtual_target, reference.heading);
-                let alpha_trig = error.alpha_e.sin_cos();
+                let (error, alpha_trig) = TrackingError::tracking(pose, trig, active.virtual_target, &reference);
                 let (gate, reference) = x.alignment_gate.apply(&mut active.gate, alpha_trig.1, reference, dt);
                 let kappa = x.dimensionless_surface.kappa(&active.cycle);
                 let (v, w, surfaces) = match self.tracking.tracker {

@@ -1,7 +1,7 @@
 //! The attraction-to-target controller (§4.1): eq. (2)–(4) feeding the Sugeno inference of
 //! eq. (5)–(6), inputs clamped to the paper's domains, wheels saturated (SPEC §1–2).
 
-use crate::math::{Pose, Real, Vec2, wrap_angle};
+use crate::math::{Pose, Real, Vec2, angle_from};
 use crate::paper::fuzzy::{FuzzyParams, SugenoInference};
 use crate::paper::robot::{RobotParams, WheelSpeeds};
 
@@ -18,9 +18,16 @@ impl TargetInputs {
     /// eq. (2)–(4) for the robot at `pose` and the target at `target`.
     #[inline]
     pub fn new(pose: Pose, target: Vec2) -> Self {
-        let dx = target.x - pose.x;
-        let dy = target.y - pose.y;
-        Self { distance: dx.hypot(dy), bearing: wrap_angle(dy.atan2(dx) - pose.heading) }
+        Self::facing(pose.position(), pose.heading.sin_cos(), target)
+    }
+
+    /// eq. (2)–(4) for the robot at `position` with heading (sin α, cos α) = `heading_trig`:
+    /// φ = wrap(θt − α) is taken as the angle from the heading to the target's direction
+    /// ([`angle_from`]), the same angle without forming θt or α.
+    #[inline]
+    pub fn facing(position: Vec2, heading_trig: (Real, Real), target: Vec2) -> Self {
+        let to = target - position;
+        Self { distance: (to.x * to.x + to.y * to.y).sqrt(), bearing: angle_from(heading_trig, to) }
     }
 }
 

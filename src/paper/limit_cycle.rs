@@ -101,8 +101,6 @@ pub struct Reference {
     pub velocity: Vec2,
     /// vr = ‖(ẋr, ẏr)‖, eq. (10) \[m/s\].
     pub speed: Real,
-    /// αr = atan2(ẏr, ẋr), eq. (12) \[rad\].
-    pub heading: Real,
     /// wr = α̇r along the motion, eq. (11) \[rad/s\].
     pub turn_rate: Real,
     /// v̇r along the motion \[m/s²\].
@@ -110,6 +108,12 @@ pub struct Reference {
 }
 
 impl Reference {
+    /// αr = atan2(ẏr, ẋr), eq. (12) \[rad\]; 0 where the velocity vanishes. The control step
+    /// takes αe from the velocity itself ([`crate::paper::sliding_mode::TrackingError::tracking`]).
+    pub fn heading(&self) -> Real {
+        if self.speed == 0.0 { 0.0 } else { crate::math::atan2(self.velocity.y, self.velocity.x) }
+    }
+
     /// The same path run at `g` times the speed, g changing at `g_rate` \[1/s\]: velocity, vr
     /// and wr scale by g (the curvature is the path's), and the speed g·vr changes at
     /// d(g·vr)/dt = ġ·vr + g²·v̇r (v̇r is taken along the motion, which now runs g times as fast).
@@ -118,7 +122,6 @@ impl Reference {
         Self {
             velocity: self.velocity * g,
             speed: self.speed * g,
-            heading: self.heading,
             turn_rate: self.turn_rate * g,
             accel: g_rate * self.speed + g * g * self.accel,
         }
@@ -152,14 +155,15 @@ impl LimitCycle {
     /// with u = xr/Rc, v = yr/Rc, (ẋr, ẏr) = ω0·Rc·(a·v + u(1 − u² − v²), −a·u + v(1 − u² − v²)).
     #[inline]
     pub fn field(&self, p: Vec2) -> Vec2 {
-        let (q, k) = self.scaled(p);
+        let (q, k) = self.scaled(p, 1.0 / self.radius);
         self.field_at(q, k)
     }
 
-    /// q = (p − Cᵢ)/Rc and k = 1 − |q|², the field's dimensionless state at `p`.
+    /// q = (p − Cᵢ)/Rc and k = 1 − |q|², the field's dimensionless state at `p`, given
+    /// `inv_radius` = 1/Rc (one division for the several points of a step).
     #[inline]
-    fn scaled(&self, p: Vec2) -> (Vec2, Real) {
-        let q = (p - self.centre) / self.radius;
+    fn scaled(&self, p: Vec2, inv_radius: Real) -> (Vec2, Real) {
+        let q = (p - self.centre) * inv_radius;
         (q, 1.0 - q.norm_squared())
     }
 
@@ -174,9 +178,17 @@ impl LimitCycle {
     // NOTE: the cap is our engineering (SPEC §4): far outside the circle eq. (7) grows as r³.
     #[inline]
     pub fn capped_field(&self, p: Vec2) -> Vec2 {
-        let f = self.field(p);
+        self.capped_field_with(p, 1.0 / self.radius)
+    }
+
+    /// [`LimitCycle::capped_field`] given 1/Rc.
+    #[inline]
+    fn capped_field_with(&self, p: Vec2, inv_radius: Real) -> Vec2 {
+        let (q, k) = self.scaled(p, inv_radius);
+        let f = self.field_at(q, k);
         let speed = f.norm();
-        if speed > self.speed_cap { f * (self.speed_cap / speed) } else { f }
+        // The reference's bits: the same reciprocal (`advance_from` takes its velocity as k1).
+        if speed > self.speed_cap { f * (self.speed_cap * (1.0 / speed)) } else { f }
     }
 
     /// The reference at `p`: eq. (10)–(12) on the capped field, with wr = α̇r and v̇r taken
@@ -184,23 +196,24 @@ impl LimitCycle {
     #[inline]
     pub fn reference(&self, p: Vec2) -> Reference {
         let a = self.direction.a();
-        let (q, k) = self.scaled(p);
+        let (q, k) = self.scaled(p, 1.0 / self.radius);
         let f = self.field_at(q, k);
         let raw_speed = f.norm();
         let capped = raw_speed > self.speed_cap;
-        let velocity = if capped { f * (self.speed_cap / raw_speed) } else { f };
+        let inv_speed = 1.0 / raw_speed;
+        let velocity = if capped { f * (self.speed_cap * inv_speed) } else { f };
         let speed = if capped { velocity.norm() } else { raw_speed };
         if raw_speed < 1e-12 {
-            return Reference { velocity, speed, heading: 0.0, turn_rate: 0.0, accel: 0.0 };
+            return Reference { velocity, speed, turn_rate: 0.0, accel: 0.0 };
         }
         let j11 = k - 2.0 * q.x * q.x;
         let j12 = a - 2.0 * q.x * q.y;
         let j21 = -a - 2.0 * q.x * q.y;
         let j22 = k - 2.0 * q.y * q.y;
         let df = Vec2::new(j11 * velocity.x + j12 * velocity.y, j21 * velocity.x + j22 * velocity.y) * self.omega0;
-        let turn_rate = cross(f, df) / (raw_speed * raw_speed);
-        let accel = if capped { 0.0 } else { f.dot(&df) / raw_speed };
-        Reference { velocity, speed, heading: f.y.atan2(f.x), turn_rate, accel }
+        let turn_rate = cross(f, df) * (inv_speed * inv_speed);
+        let accel = if capped { 0.0 } else { f.dot(&df) * inv_speed };
+        Reference { velocity, speed, turn_rate, accel }
     }
 
     /// One RK4 step of the virtual target along the capped field.
@@ -214,9 +227,10 @@ impl LimitCycle {
     /// reference evaluates the field three times, not four.
     #[inline]
     pub fn advance_from(&self, p: Vec2, k1: Vec2, dt: Real) -> Vec2 {
-        let k2 = self.capped_field(p + k1 * (0.5 * dt));
-        let k3 = self.capped_field(p + k2 * (0.5 * dt));
-        let k4 = self.capped_field(p + k3 * dt);
+        let inv_radius = 1.0 / self.radius;
+        let k2 = self.capped_field_with(p + k1 * (0.5 * dt), inv_radius);
+        let k3 = self.capped_field_with(p + k2 * (0.5 * dt), inv_radius);
+        let k4 = self.capped_field_with(p + k3 * dt, inv_radius);
         p + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0)
     }
 }

@@ -1,6 +1,6 @@
 //! Sliding-mode path following of the limit cycle, eq. (10)–(21) (§4.2.2).
 
-use crate::math::{ParamError, Pose, Real, Vec2, check_positive, wrap_angle};
+use crate::math::{ParamError, Pose, Real, Vec2, angle_from, atan, check_positive, wrap_angle};
 use crate::paper::limit_cycle::Reference;
 use serde::{Deserialize, Serialize};
 
@@ -59,25 +59,42 @@ impl TrackingError {
     /// eq. (13): the reference (xr, yr, αr) seen from the robot pose.
     #[inline]
     pub fn new(pose: Pose, reference_position: Vec2, reference_heading: Real) -> Self {
-        Self::with_heading_trig(pose, pose.heading.sin_cos(), reference_position, reference_heading)
-    }
-
-    /// [`TrackingError::new`] with the heading's (sin, cos) already at hand.
-    #[inline]
-    pub fn with_heading_trig(
-        pose: Pose,
-        (s, c): (Real, Real),
-        reference_position: Vec2,
-        reference_heading: Real,
-    ) -> Self {
+        let (s, c) = pose.heading.sin_cos();
         let dx = reference_position.x - pose.x;
         let dy = reference_position.y - pose.y;
         Self { x_e: c * dx + s * dy, y_e: -s * dx + c * dy, alpha_e: wrap_angle(reference_heading - pose.heading) }
     }
 
+    /// eq. (13) for the robot at `pose` with heading (sin α, cos α) = `heading_trig`, the
+    /// reference at `reference_position` moving as `reference`; with (sin αe, cos αe).
+    /// αe is the angle from the heading to the reference velocity ([`angle_from`]) and its
+    /// sine and cosine the velocity's components across and along the heading over vr: the
+    /// same angle as wrap(αr − α), with neither angle formed. Where the field vanishes
+    /// (vr < 1e-12 m/s) αr is 0, as [`Reference::heading`] says.
+    #[inline]
+    pub fn tracking(
+        pose: Pose,
+        (s, c): (Real, Real),
+        reference_position: Vec2,
+        reference: &Reference,
+    ) -> (Self, (Real, Real)) {
+        let dx = reference_position.x - pose.x;
+        let dy = reference_position.y - pose.y;
+        let (x_e, y_e) = (c * dx + s * dy, -s * dx + c * dy);
+        let v = reference.velocity;
+        let vr = reference.speed;
+        if vr < 1e-12 {
+            let alpha_e = wrap_angle(-pose.heading);
+            return (Self { x_e, y_e, alpha_e }, alpha_e.sin_cos());
+        }
+        let alpha_e = angle_from((s, c), v);
+        let inv_vr = 1.0 / vr;
+        (Self { x_e, y_e, alpha_e }, ((c * v.y - s * v.x) * inv_vr, (c * v.x + s * v.y) * inv_vr))
+    }
+
     /// Position error ‖(xe, ye)‖ \[m\].
     pub fn distance(&self) -> Real {
-        self.x_e.hypot(self.y_e)
+        (self.x_e * self.x_e + self.y_e * self.y_e).sqrt()
     }
 }
 
@@ -113,10 +130,10 @@ pub fn sliding_mode_step(
 ) -> (Real, Real, (Real, Real)) {
     let vr = r.speed;
     let vy = kappa * vr * e.y_e;
-    let gamma = vy.atan();
-    let denom = 1.0 + vy * vy;
-    let dgamma_dvr = kappa * e.y_e / denom;
-    let dgamma_dye = kappa * vr / denom;
+    let gamma = atan(vy);
+    let inv_denom = 1.0 / (1.0 + vy * vy);
+    let dgamma_dvr = kappa * e.y_e * inv_denom;
+    let dgamma_dye = kappa * vr * inv_denom;
     let s1 = e.x_e;
     let s2 = e.alpha_e + gamma;
     let mut w = r.turn_rate + dgamma_dvr * r.accel + dgamma_dye * vr * sin_alpha_e + gains.k2 * sat(s2, gains.phi2);
@@ -140,5 +157,5 @@ pub fn error_rate(e: TrackingError, r: &Reference, v: Real, w: Real) -> Tracking
 /// The sliding surfaces of eq. (18): s1 = xe, s2 = αe + arctan(κ·vr·ye).
 #[inline]
 pub fn surfaces(e: TrackingError, r: &Reference, kappa: Real) -> (Real, Real) {
-    (e.x_e, e.alpha_e + (kappa * r.speed * e.y_e).atan())
+    (e.x_e, e.alpha_e + atan(kappa * r.speed * e.y_e))
 }

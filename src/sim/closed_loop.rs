@@ -39,7 +39,7 @@ pub struct ClosedLoop<'a, C> {
     period: usize,
     max_steps: usize,
     stuck_steps: usize,
-    /// (sin, cos) of `pose.heading`, as of the last command.
+    /// (sin, cos) of `pose.heading`, as the plant gave them with `pose`.
     heading_trig: (Real, Real),
     /// The step of the next stuck checkpoint (every `stuck_steps`).
     next_checkpoint: usize,
@@ -70,9 +70,17 @@ where
     C: DerefMut,
     C::Target: Controller,
 {
-    /// A run of `map` under `config` from the plant's first pose `pose`, with a plant step of
-    /// `dt` and disturbance noise from `noise_seed`; plans first under guidance.
-    pub fn new(map: &'a Map, config: &'a Config, noise_seed: u64, controller: C, dt: Real, pose: Pose) -> Self {
+    /// A run of `map` under `config` from the plant's first pose `pose` and heading (sin, cos)
+    /// `heading_trig` ([`Plant::heading_trig`]), with a plant step of `dt` and disturbance
+    /// noise from `noise_seed`; plans first under guidance.
+    pub fn new(
+        map: &'a Map,
+        config: &'a Config,
+        noise_seed: u64,
+        controller: C,
+        dt: Real,
+        (pose, heading_trig): (Pose, (Real, Real)),
+    ) -> Self {
         let c = config;
         let target = map.target.to_vec();
         let obstacles = ObstacleSet::for_map(map, c);
@@ -109,7 +117,7 @@ where
             period: c.disturbance.control_period.map_or(1, |p| ((p / dt).round() as usize).max(1)),
             max_steps: (c.episode.time_limit / dt).ceil() as usize,
             stuck_steps,
-            heading_trig: pose.heading.sin_cos(),
+            heading_trig,
             next_checkpoint: stuck_steps,
             pose,
             best,
@@ -138,8 +146,8 @@ where
         self.pose
     }
 
-    /// (sin, cos) of the pose's heading, as of the last [`ClosedLoop::command`]: what the
-    /// controller was given when it ran (not on a held step), and what a wheel model needs.
+    /// (sin, cos) of [`ClosedLoop::pose`]'s heading, as the plant gave them: what the
+    /// controller is given when it runs (not on a held step), and what a wheel model needs.
     pub fn heading_trig(&self) -> (Real, Real) {
         self.heading_trig
     }
@@ -188,7 +196,6 @@ where
         let dt = self.dt;
         let period = self.period;
         // Measured poses keep the true heading: the controller and the wheel model share it.
-        self.heading_trig = self.pose.heading.sin_cos();
         let control = match self.last {
             Some(held) if period > 1 && !steps.is_multiple_of(period) => held,
             _ => {
@@ -243,12 +250,18 @@ where
         Some(self.disturbance.actuate(control.wheels, dt))
     }
 
-    /// Certifies and measures the step the plant just made to `next`; `bend` bounds how far
+    /// Certifies and measures the step the plant just made to `next` (its heading's (sin, cos)
+    /// `next_trig`, as [`Plant::heading_trig`] gives them); `bend` bounds how far
     /// its path left the straight segment, `in_contact` is the plant's own contact report,
     /// asked with [`ClosedLoop::step_floor`] (see [`Plant::in_contact_given_clearance`]).
     /// Returns the step's record for an observer.
     #[inline]
-    pub fn advance(&mut self, next: Pose, bend: Real, in_contact: impl FnOnce(Real) -> bool) -> StepRecord {
+    pub fn advance(
+        &mut self,
+        (next, next_trig): (Pose, (Real, Real)),
+        bend: Real,
+        in_contact: impl FnOnce(Real) -> bool,
+    ) -> StepRecord {
         let control = self.pending.take().expect("advance follows a command");
         self.steps += 1;
         let time = self.steps as Real * self.dt;
@@ -260,6 +273,7 @@ where
         let record = StepRecord { time: time - self.dt, pose: self.pose, control, clearance };
         self.last = Some(control);
         self.pose = next;
+        self.heading_trig = next_trig;
         record
     }
 

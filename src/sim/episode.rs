@@ -262,12 +262,13 @@ fn drive<P: Plant>(
     mut observe: impl FnMut(&StepRecord),
 ) -> EpisodeResult {
     let began = Instant::now();
-    let mut run =
-        ClosedLoop::new(map, &settings.config, settings.noise_seed, controller, plant.time_step(), plant.pose());
+    let start = (plant.pose(), plant.heading_trig());
+    let mut run = ClosedLoop::new(map, &settings.config, settings.noise_seed, controller, plant.time_step(), start);
     while let Some(wheels) = run.command() {
         plant.step_facing(wheels, run.heading_trig());
         let next = plant.pose();
-        let record = run.advance(next, plant.bend(run.pose(), next), |floor| plant.in_contact_given_clearance(floor));
+        let bend = plant.bend(run.pose(), next);
+        let record = run.advance((next, plant.heading_trig()), bend, |floor| plant.in_contact_given_clearance(floor));
         observe(&record);
     }
     run.finish(began.elapsed().as_secs_f64() * 1e3)

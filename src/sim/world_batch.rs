@@ -75,8 +75,9 @@ pub fn run_shared<'a>(
             let began = Instant::now();
             let offset = regions.offset(region, map.start.position(), &map.obstacles, config);
             let body = RobotBody::insert(world, config, map.start, &map.obstacles, offset);
-            let pose = body.pose(world);
-            let mut run = ClosedLoop::new(map, config, noise_seed, controller.build(config), dt, pose);
+            let start = body.read(world);
+            let start = (start.pose, start.heading_trig);
+            let mut run = ClosedLoop::new(map, config, noise_seed, controller.build(config), dt, start);
             if let Some(wheels) = run.command() {
                 let _ = body.actuate(world, run.heading_trig(), wheels);
                 *slot = Some(Slot {
@@ -109,14 +110,14 @@ pub fn run_shared<'a>(
         world.step();
         for (region, entry) in slots.iter_mut().enumerate() {
             let Some(slot) = entry.as_mut() else { continue };
-            let (next_pose, centre) = slot.body.pose_and_world_position(&world);
-            let inside = slot.interior.holds(centre);
+            let next = slot.body.read(&world);
+            let inside = slot.interior.holds(next.centre);
             // The certificate first: its clearance over the step spares the contact graph's
             // walk when no contact point can exist. A tainted run is discarded, so advancing
             // it first changes nothing, and a shared run reports no contact of its own.
             let touched = inside && {
                 // rapier moves a body straight within a step: no bend.
-                let _ = slot.run.advance(next_pose, 0.0, |_| false);
+                let _ = slot.run.advance((next.pose, next.heading_trig), 0.0, |_| false);
                 slot.body.contacts_given_clearance(&world, slot.run.step_floor()).any()
             };
             let ended = if touched || !inside {

@@ -230,6 +230,9 @@ impl crate::sim::Plant for Recorder {
     fn pose(&self) -> Pose {
         self.plant.pose()
     }
+    fn heading_trig(&self) -> (Real, Real) {
+        self.plant.heading_trig()
+    }
     fn step(&mut self, wheels: WheelSpeeds) {
         self.plant.step(wheels);
         self.wheels.push(wheels);

@@ -5,7 +5,7 @@ pub mod rapier;
 pub mod region;
 
 pub use kinematic::KinematicPlant;
-pub use rapier::{RapierPlant, RobotBody, empty_world};
+pub use rapier::{BodyReading, RapierPlant, RobotBody, empty_world};
 pub use region::Regions;
 
 use crate::math::{ParamError, Pose, Real, check_finite, check_positive, check_range};
@@ -82,6 +82,11 @@ impl PlantParams {
 pub trait Plant {
     /// The pose now.
     fn pose(&self) -> Pose;
+    /// (sin, cos) of [`Plant::pose`]'s heading: a plant that integrates a rotation gives its
+    /// own, so that the controller and the wheel model use what the body turned by.
+    fn heading_trig(&self) -> (Real, Real) {
+        self.pose().heading.sin_cos()
+    }
     /// Advances one step of [`Plant::time_step`] with the commanded wheel speeds.
     fn step(&mut self, wheels: WheelSpeeds);
     /// [`Plant::step`] with (sin, cos) of [`Plant::pose`]'s heading at hand, for a plant whose

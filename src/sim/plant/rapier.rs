@@ -127,17 +127,23 @@ impl RobotBody {
 
     /// The pose in map coordinates.
     pub fn pose(&self, world: &PhysicsWorld) -> Pose {
-        self.pose_and_world_position(world).0
+        self.read(world).pose
     }
 
-    /// [`RobotBody::pose`] and the centre in world coordinates (the map's plus the offset),
-    /// from one look-up of the body.
+    /// The pose, the heading's (sin, cos) and the centre in world coordinates, from one
+    /// look-up of the body.
     #[inline]
-    pub fn pose_and_world_position(&self, world: &PhysicsWorld) -> (Pose, Vec2) {
+    pub fn read(&self, world: &PhysicsWorld) -> BodyReading {
         let body = &world.bodies[self.robot];
         let centre = from_glam(body.translation());
         let t = centre - self.offset;
-        (Pose::new(t.x, t.y, body.rotation().angle()), centre)
+        let rotation = body.rotation();
+        let heading_trig = (rotation.sin(), rotation.cos());
+        BodyReading {
+            pose: Pose::new(t.x, t.y, crate::math::atan2(heading_trig.0, heading_trig.1)),
+            heading_trig,
+            centre,
+        }
     }
 
     /// The body's linear velocity \[m/s\] and turn rate \[rad/s\].
@@ -155,13 +161,12 @@ impl RobotBody {
 
     /// The wheel model for the next step: applies the bounded impulses towards `wheels`;
     /// whether it changed the body's velocity (false when every correction was below the
-    /// motor resolution). `(sin, cos)` are of the body's heading as [`RobotBody::pose`] read
-    /// it since the last step (read once, and shared with the controller: the `atan2` and
-    /// `sincos` were a sixth of a batched step's own work).
+    /// motor resolution). `(sin, cos)` are the body's rotation as [`RobotBody::read`] read it
+    /// since the last step (read once, and shared with the controller).
     pub fn actuate(&self, world: &mut PhysicsWorld, (sin, cos): (Real, Real), wheels: WheelSpeeds) -> bool {
         let (v_cmd, w_cmd) = wheels.to_unicycle(self.wheel_base);
         let body = &world.bodies[self.robot];
-        debug_assert_eq!((sin, cos), body.rotation().angle().sin_cos(), "a stale heading");
+        debug_assert_eq!((sin, cos), (body.rotation().sin(), body.rotation().cos()), "a stale heading");
         let forward = Vec2::new(cos, sin);
         let lateral = Vec2::new(-forward.y, forward.x);
         let linvel = from_glam(body.linvel());
@@ -239,13 +244,25 @@ impl ContactState {
     }
 }
 
+/// What [`RobotBody::read`] reads of the body after a step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyReading {
+    /// The pose in map coordinates; its heading is atan2 of `heading_trig`.
+    pub pose: Pose,
+    /// (sin α, cos α): rapier's rotation itself, the unit complex number it integrates.
+    pub heading_trig: (Real, Real),
+    /// The centre in world coordinates (the map's plus the region's offset).
+    pub centre: Vec2,
+}
+
 /// One robot alone in its own world, in the shared frame of [`Regions`] (so that its run is a
 /// batch's, bit for bit).
 pub struct RapierPlant {
     world: PhysicsWorld,
     body: RobotBody,
-    /// The body's pose after the last step, read once.
+    /// The body's pose and heading (sin, cos) after the last step, read once.
     pose: Pose,
+    heading_trig: (Real, Real),
     actuated: bool,
 }
 
@@ -253,8 +270,8 @@ impl RapierPlant {
     /// A world without gravity holding the robot at `start` and `obstacles` as fixed balls.
     pub fn new(config: &Config, start: Pose, obstacles: &[Obstacle]) -> Self {
         let (world, body) = RobotBody::alone(config, start, obstacles);
-        let pose = body.pose(&world);
-        Self { world, body, pose, actuated: false }
+        let BodyReading { pose, heading_trig, .. } = body.read(&world);
+        Self { world, body, pose, heading_trig, actuated: false }
     }
 
     /// Whether the last step's wheel model changed the body's velocity (false when every
@@ -292,14 +309,19 @@ impl Plant for RapierPlant {
         self.pose
     }
 
+    fn heading_trig(&self) -> (Real, Real) {
+        self.heading_trig
+    }
+
     fn step(&mut self, wheels: WheelSpeeds) {
-        self.step_facing(wheels, self.pose.heading.sin_cos());
+        self.step_facing(wheels, self.heading_trig);
     }
 
     fn step_facing(&mut self, wheels: WheelSpeeds, heading_trig: (Real, Real)) {
         self.actuated = self.body.actuate(&mut self.world, heading_trig, wheels);
         self.world.step();
-        self.pose = self.body.pose(&self.world);
+        let reading = self.body.read(&self.world);
+        (self.pose, self.heading_trig) = (reading.pose, reading.heading_trig);
     }
 
     fn time_step(&self) -> Real {
