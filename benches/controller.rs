@@ -93,8 +93,8 @@ fn hybrid(c: &mut Criterion) {
             b.iter_batched(
                 || HybridController::new(&config, ControllerKind::Hybrid),
                 |mut controller| {
-                    for &p in &episode.poses {
-                        black_box(controller.step(black_box(p), target, &set, dt));
+                    for (&p, &trig) in episode.poses.iter().zip(&episode.heading_trigs) {
+                        black_box(controller.step_with_heading_trig(black_box(p), trig, target, &set, dt));
                     }
                 },
                 BatchSize::SmallInput,

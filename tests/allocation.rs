@@ -53,16 +53,16 @@ fn control_and_certificate_steps_allocate_nothing() {
             &map.obstacles,
             config.robot.body_radius,
             config.selection.safety_margin,
-            poses[0].position(),
+            poses[0].0.position(),
         );
-        for (i, p) in poses.iter().take(50).enumerate() {
-            let _ = controller.step(*p, target, &set, 0.01);
+        for (i, (p, trig)) in poses.iter().take(50).enumerate() {
+            let _ = controller.step_with_heading_trig(*p, *trig, target, &set, 0.01);
             let _ = certificate.observe(i as f64 * 0.01, p.position());
         }
         let before = allocations();
         let mut avoided = 0;
-        for (i, p) in poses.iter().enumerate().skip(50) {
-            let out = controller.step(*p, target, &set, 0.01);
+        for (i, (p, trig)) in poses.iter().enumerate().skip(50) {
+            let out = controller.step_with_heading_trig(*p, *trig, target, &set, 0.01);
             avoided += usize::from(out.obstacle.is_some());
             let _ = certificate.observe(i as f64 * 0.01, p.position());
         }

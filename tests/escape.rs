@@ -279,6 +279,8 @@ fn behind_an_actuator_lag_the_escape_frees_the_robot_without_contact() {
 fn the_virtual_target_waits_for_a_robot_held_back() {
     let mut config = Config::default();
     let spec = hybridnav::scenario::ClutterSpec::new(30, hybridnav::scenario::Density::Dense, &config);
+    // One of the three dense maps (seed 0's 1000) that fail without the wait and reach with
+    // it; chaotic runs move between builds, so such a map is found again by running both.
     let scene = hybridnav::scenario::clutter::generate(11268278098134814916, &spec).expect("generates");
     let waiting = run(&scene, &config);
     assert_eq!(waiting.outcome, Outcome::Reached, "{waiting:?}");

@@ -59,8 +59,8 @@ fn contact_check_spared_by_the_clearance_equals_the_full_walk() {
                 let mut certificate = Certificate::new(&obstacles, rr, delta, start.position());
                 for step in 1..=260 {
                     let wheel = if step <= 200 { speed } else { -0.02 };
-                    let pose = body.pose(&world);
-                    let _ = body.actuate(&mut world, pose.heading.sin_cos(), WheelSpeeds { right: wheel, left: wheel });
+                    let trig = body.read(&world).heading_trig;
+                    let _ = body.actuate(&mut world, trig, WheelSpeeds { right: wheel, left: wheel });
                     world.step();
                     certificate.observe(step as f64 * dt, body.pose(&world).position());
                     let full = body.contacts(&world);

@@ -204,4 +204,8 @@ fn tracking_a_still_reference_takes_its_heading_as_zero() {
     assert_eq!(e.alpha_e, -2.5);
     assert_eq!((s, c), (-2.5f64).sin_cos());
     assert_eq!(e, TrackingError::new(pose, Vec2::new(0.01, 0.0), r.heading()));
+    // A speed below the threshold but not zero is still: the same αr = 0 on both paths.
+    let faint = Reference { velocity: Vec2::new(0.0, 1e-13), speed: 1e-13, turn_rate: 0.0, accel: 0.0 };
+    let (e, _) = TrackingError::tracking(pose, pose.heading.sin_cos(), Vec2::new(0.01, 0.0), &faint);
+    assert_eq!((faint.heading(), e.alpha_e), (0.0, -2.5));
 }

@@ -40,8 +40,8 @@ pub trait Controller {
     /// time until the next step \[s\]. Must not allocate.
     fn step(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) -> ControlOutput;
 
-    /// [`Controller::step`] with `pose.heading.sin_cos()` at hand (the episode loop shares it
-    /// with the wheel model).
+    /// [`Controller::step`] with the heading's (sin, cos) at hand: the plant's own
+    /// ([`crate::sim::Plant::heading_trig`]), which the episode loop shares with the wheel model.
     fn step_facing(
         &mut self,
         pose: Pose,

@@ -251,7 +251,8 @@ impl HybridController {
         self.step_with_heading_trig(pose, pose.heading.sin_cos(), target, obstacles, dt)
     }
 
-    /// [`HybridController::step`] with `pose.heading.sin_cos()` given.
+    /// [`HybridController::step`] with the heading's (sin, cos) given (a plant's own, or
+    /// `pose.heading.sin_cos()`).
     pub fn step_with_heading_trig(
         &mut self,
         pose: Pose,

@@ -94,6 +94,10 @@ pub fn choose_direction(robot: Vec2, centre: Vec2, target: Vec2) -> Direction {
     if obstacle_frame(robot, centre, target).y >= 0.0 { Direction::Clockwise } else { Direction::CounterClockwise }
 }
 
+/// Below this reference speed \[m/s\] the field has no direction: αr is taken as 0, and wr and
+/// v̇r as 0.
+pub const STILL_SPEED: Real = 1e-12;
+
 /// The reference the field gives at one point: eq. (10)–(12) plus v̇r.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Reference {
@@ -108,10 +112,10 @@ pub struct Reference {
 }
 
 impl Reference {
-    /// αr = atan2(ẏr, ẋr), eq. (12) \[rad\]; 0 where the velocity vanishes. The control step
+    /// αr = atan2(ẏr, ẋr), eq. (12) \[rad\]; 0 where the field vanishes (vr < [`STILL_SPEED`]). The control step
     /// takes αe from the velocity itself ([`crate::paper::sliding_mode::TrackingError::tracking`]).
     pub fn heading(&self) -> Real {
-        if self.speed == 0.0 { 0.0 } else { crate::math::atan2(self.velocity.y, self.velocity.x) }
+        if self.speed < STILL_SPEED { 0.0 } else { crate::math::atan2(self.velocity.y, self.velocity.x) }
     }
 
     /// The same path run at `g` times the speed, g changing at `g_rate` \[1/s\]: velocity, vr
@@ -203,7 +207,7 @@ impl LimitCycle {
         let inv_speed = 1.0 / raw_speed;
         let velocity = if capped { f * (self.speed_cap * inv_speed) } else { f };
         let speed = if capped { velocity.norm() } else { raw_speed };
-        if raw_speed < 1e-12 {
+        if raw_speed < STILL_SPEED {
             return Reference { velocity, speed, turn_rate: 0.0, accel: 0.0 };
         }
         let j11 = k - 2.0 * q.x * q.x;

@@ -1,7 +1,7 @@
 //! Sliding-mode path following of the limit cycle, eq. (10)–(21) (§4.2.2).
 
 use crate::math::{ParamError, Pose, Real, Vec2, angle_from, atan, check_positive, wrap_angle};
-use crate::paper::limit_cycle::Reference;
+use crate::paper::limit_cycle::{Reference, STILL_SPEED};
 use serde::{Deserialize, Serialize};
 
 /// The sliding-mode law's gains and boundary layers, eq. (18)–(21) (SPEC §5).
@@ -70,7 +70,8 @@ impl TrackingError {
     /// αe is the angle from the heading to the reference velocity ([`angle_from`]) and its
     /// sine and cosine the velocity's components across and along the heading over vr: the
     /// same angle as wrap(αr − α), with neither angle formed. Where the field vanishes
-    /// (vr < 1e-12 m/s) αr is 0, as [`Reference::heading`] says.
+    /// (vr < [`STILL_SPEED`]) αr is 0, as [`Reference::heading`] says. `reference` is the
+    /// field's own, before any slowing ([`Reference::slowed`] with g = 0 has no direction).
     #[inline]
     pub fn tracking(
         pose: Pose,
@@ -83,7 +84,7 @@ impl TrackingError {
         let (x_e, y_e) = (c * dx + s * dy, -s * dx + c * dy);
         let v = reference.velocity;
         let vr = reference.speed;
-        if vr < 1e-12 {
+        if vr < STILL_SPEED {
             let alpha_e = wrap_angle(-pose.heading);
             return (Self { x_e, y_e, alpha_e }, alpha_e.sin_cos());
         }

@@ -39,7 +39,7 @@ pub struct ClosedLoop<'a, C> {
     period: usize,
     max_steps: usize,
     stuck_steps: usize,
-    /// (sin, cos) of `pose.heading`, as the plant gave them with `pose`.
+    /// (sin, cos) of `pose.heading` as the plant gave them with `pose` ([`Plant::heading_trig`]).
     heading_trig: (Real, Real),
     /// The step of the next stuck checkpoint (every `stuck_steps`).
     next_checkpoint: usize,
@@ -270,7 +270,8 @@ where
         if in_contact(self.certificate.step_floor()) {
             self.certificate.note_plant_contact(time, next.position());
         }
-        let record = StepRecord { time: time - self.dt, pose: self.pose, control, clearance };
+        let record =
+            StepRecord { time: time - self.dt, pose: self.pose, heading_trig: self.heading_trig, control, clearance };
         self.last = Some(control);
         self.pose = next;
         self.heading_trig = next_trig;

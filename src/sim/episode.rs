@@ -116,6 +116,9 @@ pub struct StepRecord {
     pub time: Real,
     /// Pose the controller saw.
     pub pose: Pose,
+    /// (sin, cos) of its heading as the plant gave them ([`crate::sim::Plant::heading_trig`]),
+    /// what the controller and the wheel model used.
+    pub heading_trig: (Real, Real),
     /// What the controller did.
     pub control: ControlOutput,
     /// Minimum clearance over the step's motion (exact where it could matter) \[m\].

@@ -70,10 +70,10 @@ pub fn probe_poses(map: &Map, count: usize, seed: u64) -> Vec<Pose> {
 }
 
 /// The poses of a real run of `map` (every control step), for replaying the controller.
-pub fn recorded_poses(map: &Map, config: &Config) -> Vec<Pose> {
+pub fn recorded_poses(map: &Map, config: &Config) -> Vec<(Pose, (Real, Real))> {
     let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
     let mut poses = Vec::new();
-    let _ = run_map(map, &settings, |r| poses.push(r.pose));
+    let _ = run_map(map, &settings, |r| poses.push((r.pose, r.heading_trig)));
     poses
 }
 
@@ -210,6 +210,8 @@ pub struct RecordedEpisode {
     pub map: Map,
     /// The pose the controller saw at each step.
     pub poses: Vec<Pose>,
+    /// The (sin, cos) of each pose's heading the controller was given (the plant's own).
+    pub heading_trigs: Vec<(Real, Real)>,
     /// The wheel speeds the plant received at each step.
     pub wheels: Vec<WheelSpeeds>,
     /// The body's (linear, angular) velocity after each step.
@@ -255,10 +257,13 @@ pub fn record_episode(map: &Map, config: &Config) -> RecordedEpisode {
     let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
     let plant = crate::sim::RapierPlant::new(config, map.start, &map.obstacles);
     let mut recorder = Recorder { plant, wheels: Vec::new(), velocities: Vec::new(), actuated: Vec::new() };
-    let mut poses = Vec::new();
-    let _ = crate::sim::run_loop(&mut recorder, map, &settings, |r| poses.push(r.pose));
+    let (mut poses, mut heading_trigs) = (Vec::new(), Vec::new());
+    let _ = crate::sim::run_loop(&mut recorder, map, &settings, |r| {
+        poses.push(r.pose);
+        heading_trigs.push(r.heading_trig);
+    });
     let Recorder { wheels, velocities, actuated, .. } = recorder;
-    RecordedEpisode { map: map.clone(), poses, wheels, velocities, actuated }
+    RecordedEpisode { map: map.clone(), poses, heading_trigs, wheels, velocities, actuated }
 }
 
 /// The two scenes the benches replay: `cluttered-room` (the shipped map, ten obstacles, circles

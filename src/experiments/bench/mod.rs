@@ -95,8 +95,8 @@ pub fn scene_bench(name: &'static str, episode: &RecordedEpisode, config: &Confi
         episode.poses.len(),
         || HybridController::new(config, ControllerKind::Hybrid),
         |controller| {
-            for &p in &episode.poses {
-                let _ = black_box(controller.step(black_box(p), target, &set, dt));
+            for (&p, &trig) in episode.poses.iter().zip(&episode.heading_trigs) {
+                let _ = black_box(controller.step_with_heading_trig(black_box(p), trig, target, &set, dt));
             }
         },
     );

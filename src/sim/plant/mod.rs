@@ -89,8 +89,9 @@ pub trait Plant {
     }
     /// Advances one step of [`Plant::time_step`] with the commanded wheel speeds.
     fn step(&mut self, wheels: WheelSpeeds);
-    /// [`Plant::step`] with (sin, cos) of [`Plant::pose`]'s heading at hand, for a plant whose
-    /// wheel model needs them.
+    /// [`Plant::step`] with [`Plant::heading_trig`] at hand (exactly those bits: the rapier
+    /// plant's are its rotation, not the `sin_cos` of the heading), for a plant whose wheel
+    /// model needs them.
     fn step_facing(&mut self, wheels: WheelSpeeds, heading_trig: (Real, Real)) {
         let _ = heading_trig;
         self.step(wheels);
