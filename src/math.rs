@@ -42,6 +42,21 @@ pub fn atan(x: Real) -> Real {
     libm::atan(x)
 }
 
+/// `v` in the frame of the heading h = (cos α, sin α): (h · v, h × v), its components along
+/// and across the heading (the rotation by −α).
+#[inline]
+pub fn in_heading_frame((sin, cos): (Real, Real), v: Vec2) -> Vec2 {
+    Vec2::new(cos * v.x + sin * v.y, cos * v.y - sin * v.x)
+}
+
+/// The direction of `v` \[rad\], in (−π, π] as [`wrap_angle`] gives angles.
+#[inline]
+pub fn angle_of(v: Vec2) -> Real {
+    let angle = atan2(v.y, v.x);
+    // atan2 gives −π for a −0 numerator; wrap_angle's interval ends at +π.
+    if angle == -std::f64::consts::PI { std::f64::consts::PI } else { angle }
+}
+
 /// The angle from the heading (sin α, cos α) to the direction of `v`, in (−π, π]:
 /// wrap(atan2(vy, vx) − α), as atan2(h × v, h · v) with neither angle formed.
 ///
@@ -53,10 +68,8 @@ pub fn atan(x: Real) -> Real {
 /// assert!((phi - (std::f64::consts::FRAC_PI_2 - 0.3)).abs() < 1e-15);
 /// ```
 #[inline]
-pub fn angle_from((sin, cos): (Real, Real), v: Vec2) -> Real {
-    let angle = atan2(cos * v.y - sin * v.x, cos * v.x + sin * v.y);
-    // atan2 gives −π for a −0 numerator; wrap_angle's interval ends at +π.
-    if angle == -std::f64::consts::PI { std::f64::consts::PI } else { angle }
+pub fn angle_from(heading_trig: (Real, Real), v: Vec2) -> Real {
+    angle_of(in_heading_frame(heading_trig, v))
 }
 
 /// Robot pose p = (x, y, α) of eq. (1): position \[m\] and heading α \[rad\].

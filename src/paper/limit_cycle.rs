@@ -1,7 +1,7 @@
 //! The limit-cycle trajectory around an obstacle, eq. (7)–(9) (§4.2.1), in the dimensionless
 //! form of SPEC §4.
 
-use crate::math::{ParamError, Real, Vec2, check_positive, cross};
+use crate::math::{ParamError, Real, Vec2, check_positive, cross, in_heading_frame};
 use serde::{Deserialize, Serialize};
 
 /// The limit cycle in dimensionless form (SPEC §4).
@@ -75,9 +75,7 @@ impl Direction {
 pub fn obstacle_frame(robot: Vec2, centre: Vec2, target: Vec2) -> Vec2 {
     let axis = target - centre;
     let beta = axis.y.atan2(axis.x);
-    let (s, c) = beta.sin_cos();
-    let rel = robot - centre;
-    Vec2::new(c * rel.x + s * rel.y, -s * rel.x + c * rel.y)
+    in_heading_frame(beta.sin_cos(), robot - centre)
 }
 
 /// The direction rule of eq. (8)–(9): yro ≥ 0 → clockwise, otherwise counter-clockwise.

@@ -1,6 +1,6 @@
 //! Sliding-mode path following of the limit cycle, eq. (10)–(21) (§4.2.2).
 
-use crate::math::{ParamError, Pose, Real, Vec2, angle_from, atan, check_positive, wrap_angle};
+use crate::math::{ParamError, Pose, Real, Vec2, angle_of, atan, check_positive, in_heading_frame, wrap_angle};
 use crate::paper::limit_cycle::{Reference, STILL_SPEED};
 use serde::{Deserialize, Serialize};
 
@@ -59,15 +59,13 @@ impl TrackingError {
     /// eq. (13): the reference (xr, yr, αr) seen from the robot pose.
     #[inline]
     pub fn new(pose: Pose, reference_position: Vec2, reference_heading: Real) -> Self {
-        let (s, c) = pose.heading.sin_cos();
-        let dx = reference_position.x - pose.x;
-        let dy = reference_position.y - pose.y;
-        Self { x_e: c * dx + s * dy, y_e: -s * dx + c * dy, alpha_e: wrap_angle(reference_heading - pose.heading) }
+        let e = in_heading_frame(pose.heading.sin_cos(), reference_position - pose.position());
+        Self { x_e: e.x, y_e: e.y, alpha_e: wrap_angle(reference_heading - pose.heading) }
     }
 
     /// eq. (13) for the robot at `pose` with heading (sin α, cos α) = `heading_trig`, the
     /// reference at `reference_position` moving as `reference`; with (sin αe, cos αe).
-    /// αe is the angle from the heading to the reference velocity ([`angle_from`]) and its
+    /// αe is the angle from the heading to the reference velocity ([`crate::math::angle_from`]) and its
     /// sine and cosine the velocity's components across and along the heading over vr: the
     /// same angle as wrap(αr − α), with neither angle formed. Where the field vanishes
     /// (vr < [`STILL_SPEED`]) αr is 0, as [`Reference::heading`] says. `reference` is the
@@ -75,22 +73,19 @@ impl TrackingError {
     #[inline]
     pub fn tracking(
         pose: Pose,
-        (s, c): (Real, Real),
+        heading_trig: (Real, Real),
         reference_position: Vec2,
         reference: &Reference,
     ) -> (Self, (Real, Real)) {
-        let dx = reference_position.x - pose.x;
-        let dy = reference_position.y - pose.y;
-        let (x_e, y_e) = (c * dx + s * dy, -s * dx + c * dy);
-        let v = reference.velocity;
+        let e = in_heading_frame(heading_trig, reference_position - pose.position());
         let vr = reference.speed;
         if vr < STILL_SPEED {
             let alpha_e = wrap_angle(-pose.heading);
-            return (Self { x_e, y_e, alpha_e }, alpha_e.sin_cos());
+            return (Self { x_e: e.x, y_e: e.y, alpha_e }, alpha_e.sin_cos());
         }
-        let alpha_e = angle_from((s, c), v);
+        let v = in_heading_frame(heading_trig, reference.velocity);
         let inv_vr = 1.0 / vr;
-        (Self { x_e, y_e, alpha_e }, ((c * v.y - s * v.x) * inv_vr, (c * v.x + s * v.y) * inv_vr))
+        (Self { x_e: e.x, y_e: e.y, alpha_e: angle_of(v) }, (v.y * inv_vr, v.x * inv_vr))
     }
 
     /// Position error ‖(xe, ye)‖ \[m\].
