@@ -1,7 +1,7 @@
 //! Whole-episode benches: `maps/cluttered-room.ron`, and 100 sparse stress maps on one thread,
 //! a world per episode (K = 1) and K episodes per rapier world, each beside its physics floor
-//! (bare rapier replaying the same runs' velocity changes with the same bodies). Throughput
-//! is in episodes.
+//! (bare rapier replaying the same runs' velocity changes with the same bodies), and K per world
+//! with every contact pair computed (`plant.skip_far_contacts` off). Throughput is in episodes.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use hybridnav::experiments::bench::fixtures::{record_episode, replay_shared};
@@ -34,6 +34,11 @@ fn episodes(c: &mut Criterion) {
     let k = DEFAULT_WORLD_BATCH;
     group.bench_function("closed_loop_k1", |b| b.iter(|| run_maps_alone(black_box(&maps), &config)));
     group.bench_function(format!("closed_loop_k{k}"), |b| b.iter(|| run_maps_shared(black_box(&maps), &config, k)));
+    let mut every_pair = config.clone();
+    every_pair.plant.skip_far_contacts = false;
+    group.bench_function(format!("closed_loop_k{k}_every_pair"), |b| {
+        b.iter(|| run_maps_shared(black_box(&maps), &every_pair, k))
+    });
     let recorded: Vec<_> = maps.iter().map(|m| record_episode(m, &config)).collect();
     group.bench_function("bare_rapier_k1", |b| b.iter(|| replay_alone(black_box(&recorded), &config)));
     group.bench_function(format!("bare_rapier_k{k}"), |b| b.iter(|| replay_shared(black_box(&recorded), &config, k)));

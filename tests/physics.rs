@@ -141,3 +141,54 @@ fn dwa_reaches_the_single_obstacle_maps_within_its_dynamic_window() {
         }
     }
 }
+
+/// Skipping the contact computation of a robot the certificate puts beyond reach
+/// (`plant.skip_far_contacts`) changes nothing rapier does to it: in drives that approach,
+/// graze, push into and back off obstacles at speeds up to the hardware limit, the body's
+/// pose, velocity and contacts are the same bits at every step as in a world that computes
+/// every pair. And it skips for real: on skipped steps the pair holds no manifold, where the
+/// full computation keeps some near the obstacles.
+#[test]
+fn skipping_far_contacts_changes_no_step() {
+    use hybridnav::sim::plant::far_pairs;
+    let obstacles = [Obstacle::new(0.20, 0.0, 0.02), Obstacle::new(0.21, 0.085, 0.03), Obstacle::new(0.05, -0.1, 0.02)];
+    let (mut skipped, mut computed, mut spared_manifolds) = (0, 0, 0);
+    for delta in [Config::default().selection.safety_margin, 0.002] {
+        let mut config = Config::default();
+        config.selection.safety_margin = delta;
+        let (rr, dt) = (config.robot.body_radius, config.plant.time_step);
+        for speed in [0.05, 0.15, config.robot.wheel_speed_max, 1.0] {
+            for heading in [-0.3, 0.0, 0.2, 0.45] {
+                let start = Pose::new(0.0, 0.0, heading);
+                let (mut skipping, body) = RobotBody::alone(&config, start, &obstacles);
+                let (mut full, full_body) = RobotBody::alone(&config, start, &obstacles);
+                let mut certificate = Certificate::new(&obstacles, rr, delta, start.position());
+                for step in 1..=260 {
+                    let wheels = if step <= 200 { speed } else { -0.02 };
+                    let wheels = WheelSpeeds { right: wheels, left: wheels };
+                    let (trig, full_trig) = (body.read(&skipping).heading_trig, full_body.read(&full).heading_trig);
+                    let _ = body.actuate(&mut skipping, trig, wheels);
+                    let _ = full_body.actuate(&mut full, full_trig, wheels);
+                    body.set_clearance(&mut skipping, certificate.last_clearance());
+                    let skips = body.skips_contacts(&skipping);
+                    far_pairs::step(&mut skipping);
+                    full.step();
+                    let at = format!("δ {delta}, {speed} m/s, heading {heading}, step {step}");
+                    assert_eq!(body.read(&skipping), full_body.read(&full), "{at}");
+                    assert_eq!(body.velocity(&skipping), full_body.velocity(&full), "{at}");
+                    assert_eq!(body.contacts(&skipping), full_body.contacts(&full), "{at}");
+                    if skips {
+                        skipped += 1;
+                        assert_eq!(body.manifold_count(&skipping), 0, "{at}: a skipped pair was computed");
+                        spared_manifolds += full_body.manifold_count(&full);
+                    } else {
+                        computed += 1;
+                    }
+                    certificate.observe(step as f64 * dt, body.pose(&skipping).position());
+                }
+            }
+        }
+    }
+    assert!(skipped > 1000 && computed > 1000, "skipped {skipped} steps, computed {computed}");
+    assert!(spared_manifolds >= 20, "the full computation kept {spared_manifolds} manifolds on skipped steps");
+}

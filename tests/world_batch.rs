@@ -177,3 +177,26 @@ fn the_standard_rule_runs_the_same_in_shared_worlds() {
     assert_eq!(standard, run(1, SelectionRule::Standard));
     assert_ne!(standard, run(16, SelectionRule::Proposed));
 }
+
+/// Skipping rapier's contact computation for robots the certificate puts beyond reach
+/// (`plant.skip_far_contacts`, on by default) changes no result: 48 dense maps under the
+/// default preset and under the paper's (collisions, pushes, episodes handed back to run
+/// alone), in shared worlds and alone, against the same runs computing every pair.
+#[test]
+fn skipping_far_contacts_changes_no_episode() {
+    for (name, config) in [("default", Config::default()), ("paper", Config::preset(Preset::Paper))] {
+        let skipping = spec(&config, Density::Dense, 30, 48, 1);
+        let mut full = skipping.clone();
+        full.settings.config.plant.skip_far_contacts = false;
+        let maps = skipping.generate_all().unwrap();
+        for k in [1, 16] {
+            let (ours, alone) = counted(&skipping, &maps, k, 2);
+            let (theirs, theirs_alone) = counted(&full, &maps, k, 2);
+            assert_eq!(ours, theirs, "{name}, K = {k}");
+            assert_eq!(alone, theirs_alone, "{name}, K = {k}: episodes ran alone");
+            if name == "paper" {
+                assert!(ours.iter().any(|r| r.outcome == Outcome::Collision), "the paper preset collides here");
+            }
+        }
+    }
+}

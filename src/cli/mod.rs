@@ -297,9 +297,10 @@ fn bench_command(args: BenchArgs) -> Result<ExitCode> {
         }
         let w = &b.world_batch;
         text.push_str(&format!(
-            "world batch ({} sparse maps, {} steps, one core):\n  K = 1               {:8.1} episodes/s   (physics floor share {:.2})\n  K = {:<4}            {:8.1} episodes/s   (physics floor share {:.2})\n  speed-up            {:8.2}×\n  bare rapier         {:8.0} steps/s alone, {:.0} robot-steps/s shared\n",
+            "world batch ({} sparse maps, {} steps, one core):\n  K = 1               {:8.1} episodes/s   (physics floor share {:.2})\n  K = {:<4}            {:8.1} episodes/s   (physics floor share {:.2})\n  speed-up            {:8.2}×\n  every pair computed {:8.1} episodes/s   (skipping far pairs: {:.2}×)\n  bare rapier         {:8.0} steps/s alone, {:.0} robot-steps/s shared\n",
             w.maps, w.steps, w.alone_episodes_per_s, w.alone_over_floor, w.world_batch, w.batched_episodes_per_s,
-            w.batched_over_floor, w.speedup, w.floor_alone_steps_per_s, w.floor_batched_steps_per_s
+            w.batched_over_floor, w.speedup, w.batched_every_pair_episodes_per_s, w.skip_far_speedup,
+            w.floor_alone_steps_per_s, w.floor_batched_steps_per_s
         ));
         emit(&text)?;
     }

@@ -152,6 +152,12 @@ where
         self.heading_trig
     }
 
+    /// The robot's clearance at [`ClosedLoop::pose`], exact (the certificate's, also at the
+    /// start): what [`Plant::set_clearance`] is given before the next step.
+    pub fn clearance(&self) -> Real {
+        self.certificate.last_clearance()
+    }
+
     /// The map being run.
     pub fn map(&self) -> &'a Map {
         self.map

@@ -268,6 +268,7 @@ fn drive<P: Plant>(
     let start = (plant.pose(), plant.heading_trig());
     let mut run = ClosedLoop::new(map, &settings.config, settings.noise_seed, controller, plant.time_step(), start);
     while let Some(wheels) = run.command() {
+        plant.set_clearance(run.clearance());
         plant.step_facing(wheels, run.heading_trig());
         let next = plant.pose();
         let bend = plant.bend(run.pose(), next);

@@ -28,7 +28,7 @@ use crate::sim::episode::{EpisodeResult, RunSettings, run_map};
 #[cfg(doc)]
 use crate::sim::plant::rapier::ContactState;
 use crate::sim::plant::region::Interior;
-use crate::sim::plant::{Regions, RobotBody, empty_world};
+use crate::sim::plant::{Regions, RobotBody, empty_world, far_pairs};
 use rapier2d_f64::prelude::PhysicsWorld;
 use std::time::Instant;
 
@@ -80,6 +80,7 @@ pub fn run_shared<'a>(
             let mut run = ClosedLoop::new(map, config, noise_seed, controller.build(config), dt, start);
             if let Some(wheels) = run.command() {
                 let _ = body.actuate(world, run.heading_trig(), wheels);
+                body.set_clearance(world, run.clearance());
                 *slot = Some(Slot {
                     index,
                     noise_seed,
@@ -107,7 +108,7 @@ pub fn run_shared<'a>(
         }
         let began = Instant::now();
         let mut refill_ns = 0.0;
-        world.step();
+        far_pairs::step(&mut world);
         for (region, entry) in slots.iter_mut().enumerate() {
             let Some(slot) = entry.as_mut() else { continue };
             let next = slot.body.read(&world);
@@ -132,6 +133,7 @@ pub fn run_shared<'a>(
                 match slot.run.command() {
                     Some(wheels) => {
                         let _ = slot.body.actuate(&mut world, slot.run.heading_trig(), wheels);
+                        slot.body.set_clearance(&mut world, slot.run.clearance());
                         false
                     }
                     None => {

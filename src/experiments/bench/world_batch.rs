@@ -1,7 +1,8 @@
 //! The world-batch figures of `hybridnav bench`: episodes per second on one core with a world
 //! per episode (K = 1) and with K episodes per world, and each against its physics floor
 //! (bare rapier replaying the same runs' velocity changes with the same bodies, alone or
-//! shared the same way), all on the same maps in one run, the subjects interleaved.
+//! shared the same way), and the shared loop with every contact pair computed
+//! (`plant.skip_far_contacts` off), all on the same maps in one run, the subjects interleaved.
 
 use super::fixtures::{BareWorld, RecordedEpisode, median, record_episode, replay_shared};
 use crate::config::Config;
@@ -36,6 +37,11 @@ pub struct WorldBatchBench {
     pub alone_over_floor: Real,
     /// The same with K per world.
     pub batched_over_floor: Real,
+    /// Episodes per second, K per world, with `plant.skip_far_contacts` off (rapier
+    /// computes every pair every step).
+    pub batched_every_pair_episodes_per_s: Real,
+    /// K per world: the time with every pair computed over the time with far pairs skipped.
+    pub skip_far_speedup: Real,
     /// Bare rapier steps per second, a world per episode.
     pub floor_alone_steps_per_s: Real,
     /// Bare rapier robot-steps per second, K per world.
@@ -89,14 +95,17 @@ pub fn world_batch_bench(config: &Config, n: usize, world_batch: usize, rounds: 
     let maps = sparse_maps(n, config);
     let episodes: Vec<RecordedEpisode> = maps.iter().map(|m| record_episode(m, config)).collect();
     let steps: usize = episodes.iter().map(|e| e.velocities.len()).sum();
-    let mut t = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
+    let mut every_pair = config.clone();
+    every_pair.plant.skip_far_contacts = false;
+    let mut t = [Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new()];
     for _ in 0..rounds.max(1) {
         t[0].push(seconds(|| run_maps_alone(&maps, config)));
         t[1].push(seconds(|| run_maps_shared(&maps, config, world_batch).0));
         t[2].push(seconds(|| replay_alone(&episodes, config)));
         t[3].push(seconds(|| replay_shared(&episodes, config, world_batch)));
+        t[4].push(seconds(|| run_maps_shared(&maps, &every_pair, world_batch).0));
     }
-    let [alone, batched, floor_alone, floor_batched] = t.map(median);
+    let [alone, batched, floor_alone, floor_batched, batched_every_pair] = t.map(median);
     let rerun_alone = run_maps_shared(&maps, config, world_batch).1;
     let eps = |s: Real| maps.len() as Real / s;
     WorldBatchBench {
@@ -109,6 +118,8 @@ pub fn world_batch_bench(config: &Config, n: usize, world_batch: usize, rounds: 
         speedup: alone / batched,
         alone_over_floor: floor_alone / alone,
         batched_over_floor: floor_batched / batched,
+        batched_every_pair_episodes_per_s: eps(batched_every_pair),
+        skip_far_speedup: batched_every_pair / batched,
         floor_alone_steps_per_s: steps as Real / floor_alone,
         floor_batched_steps_per_s: steps as Real / floor_batched,
     }

@@ -1,5 +1,6 @@
 //! Plants the controller drives: the exact kinematics of eq. (1), or the rapier2d body.
 
+pub mod far_pairs;
 pub mod kinematic;
 pub mod rapier;
 pub mod region;
@@ -40,6 +41,9 @@ pub struct PlantParams {
     /// Motor command resolution \[m/s\]: wheel-speed corrections smaller than this are not
     /// applied (Khepera II's own speed unit is 8 mm/s).
     pub velocity_resolution: Real,
+    /// Skip rapier's contact computation for a robot the certificate proves beyond the reach
+    /// of any contact point ([`far_pairs`]): the same results, a faster step.
+    pub skip_far_contacts: bool,
 }
 
 impl Default for PlantParams {
@@ -58,6 +62,7 @@ impl Default for PlantParams {
             ccd: false,
             soft_ccd_distance: 0.01,
             velocity_resolution: 1e-4,
+            skip_far_contacts: true,
         }
     }
 }
@@ -109,6 +114,12 @@ pub trait Plant {
     fn in_contact_given_clearance(&self, floor: Real) -> bool {
         let _ = floor;
         self.in_contact()
+    }
+
+    /// Hands the plant the robot's clearance at [`Plant::pose`] (the certificate's, exact)
+    /// before the next step: a plant may skip contact work that cannot find anything there.
+    fn set_clearance(&mut self, clearance: Real) {
+        let _ = clearance;
     }
 
     /// How far the centre's path over the last step, from `from` to `to`, may leave the

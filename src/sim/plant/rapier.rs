@@ -1,6 +1,7 @@
 //! The rapier2d plant (SPEC §6): a dynamic ball driven by a wheel model among fixed balls.
 
 use super::Plant;
+use super::far_pairs;
 use super::region::Regions;
 use crate::config::Config;
 use crate::math::glam_boundary::{from_glam, to_glam};
@@ -27,6 +28,7 @@ pub struct RobotBody {
     max_dw: Real,
     max_dlat: Real,
     velocity_resolution: Real,
+    skip_far_contacts: bool,
     /// Beyond this clearance over a step rapier made no contact point \[m\]: see
     /// [`RobotBody::contacts_given_clearance`].
     contact_reach: Real,
@@ -96,6 +98,7 @@ impl RobotBody {
             obstacles,
             offset,
             velocity_resolution: p.velocity_resolution,
+            skip_far_contacts: p.skip_far_contacts,
             contact_reach,
             mass: p.mass,
             // NOTE: solid disc, I = ½·m·Rr².
@@ -184,6 +187,27 @@ impl RobotBody {
             body.apply_torque_impulse(self.inertia * dw, true);
         }
         actuated
+    }
+
+    /// Hands the body its clearance at the pose the next step starts from (the certificate's,
+    /// in map coordinates): beyond the reach of rapier's contact points, and with
+    /// `plant.skip_far_contacts`, the next step computes no contact for it ([`far_pairs`]).
+    #[inline]
+    pub fn set_clearance(&self, world: &mut PhysicsWorld, clearance: Real) {
+        if self.skip_far_contacts {
+            far_pairs::flag_if_far(world, self.robot_collider, clearance, self.contact_reach);
+        }
+    }
+
+    /// Whether the next step skips the robot's contact computation ([`RobotBody::set_clearance`]).
+    pub fn skips_contacts(&self, world: &PhysicsWorld) -> bool {
+        world.colliders.get(self.robot_collider).is_some_and(|c| !c.active_hooks().is_empty())
+    }
+
+    /// How many contact manifolds rapier's last step kept for the robot (with or without
+    /// points): none after a step that skipped its contacts.
+    pub fn manifold_count(&self, world: &PhysicsWorld) -> usize {
+        world.contact_pairs_with(self.robot_collider).map(|pair| pair.manifolds().len()).sum()
     }
 
     /// What rapier's last step did at the robot's contacts.
@@ -319,7 +343,7 @@ impl Plant for RapierPlant {
 
     fn step_facing(&mut self, wheels: WheelSpeeds, heading_trig: (Real, Real)) {
         self.actuated = self.body.actuate(&mut self.world, heading_trig, wheels);
-        self.world.step();
+        far_pairs::step(&mut self.world);
         let reading = self.body.read(&self.world);
         (self.pose, self.heading_trig) = (reading.pose, reading.heading_trig);
     }
@@ -334,5 +358,9 @@ impl Plant for RapierPlant {
 
     fn in_contact_given_clearance(&self, floor: Real) -> bool {
         self.body.contacts_given_clearance(&self.world, floor).deepest.is_some()
+    }
+
+    fn set_clearance(&mut self, clearance: Real) {
+        self.body.set_clearance(&mut self.world, clearance);
     }
 }
