@@ -146,25 +146,30 @@ fn dwa_reaches_the_single_obstacle_maps_within_its_dynamic_window() {
 /// (`plant.skip_far_contacts`) changes nothing rapier does to it: in drives that approach,
 /// graze, push into and back off obstacles at speeds up to the hardware limit, the body's
 /// pose, velocity and contacts are the same bits at every step as in a world that computes
-/// every pair. And it skips for real: on skipped steps the pair holds no manifold, where the
-/// full computation keeps some near the obstacles.
+/// every pair, also with 80 ms steps (where rapier's CCD sweeps the body: it obeys the same
+/// filter) and with full CCD on. And it skips for real: on skipped steps the pair holds no
+/// manifold, where the full computation keeps some near the obstacles.
 #[test]
 fn skipping_far_contacts_changes_no_step() {
     use hybridnav::sim::plant::far_pairs;
     let obstacles = [Obstacle::new(0.20, 0.0, 0.02), Obstacle::new(0.21, 0.085, 0.03), Obstacle::new(0.05, -0.1, 0.02)];
     let (mut skipped, mut computed, mut spared_manifolds) = (0, 0, 0);
-    for delta in [Config::default().selection.safety_margin, 0.002] {
-        let mut config = Config::default();
-        config.selection.safety_margin = delta;
+    let mut long_steps = Config::default();
+    long_steps.plant.time_step = 0.08;
+    let mut full_ccd = Config::default();
+    full_ccd.plant.ccd = true;
+    for (name, config) in [("default", Config::default()), ("80 ms steps", long_steps), ("full CCD", full_ccd)] {
         let (rr, dt) = (config.robot.body_radius, config.plant.time_step);
+        let delta = config.selection.safety_margin;
+        let steps = (2.6 / dt).round() as usize;
         for speed in [0.05, 0.15, config.robot.wheel_speed_max, 1.0] {
             for heading in [-0.3, 0.0, 0.2, 0.45] {
                 let start = Pose::new(0.0, 0.0, heading);
                 let (mut skipping, body) = RobotBody::alone(&config, start, &obstacles);
                 let (mut full, full_body) = RobotBody::alone(&config, start, &obstacles);
                 let mut certificate = Certificate::new(&obstacles, rr, delta, start.position());
-                for step in 1..=260 {
-                    let wheels = if step <= 200 { speed } else { -0.02 };
+                for step in 1..=steps {
+                    let wheels = if step * 10 <= steps * 8 { speed } else { -0.02 };
                     let wheels = WheelSpeeds { right: wheels, left: wheels };
                     let (trig, full_trig) = (body.read(&skipping).heading_trig, full_body.read(&full).heading_trig);
                     let _ = body.actuate(&mut skipping, trig, wheels);
@@ -173,7 +178,7 @@ fn skipping_far_contacts_changes_no_step() {
                     let skips = body.skips_contacts(&skipping);
                     far_pairs::step(&mut skipping);
                     full.step();
-                    let at = format!("δ {delta}, {speed} m/s, heading {heading}, step {step}");
+                    let at = format!("{name}, {speed} m/s, heading {heading}, step {step}");
                     assert_eq!(body.read(&skipping), full_body.read(&full), "{at}");
                     assert_eq!(body.velocity(&skipping), full_body.velocity(&full), "{at}");
                     assert_eq!(body.contacts(&skipping), full_body.contacts(&full), "{at}");
@@ -189,6 +194,26 @@ fn skipping_far_contacts_changes_no_step() {
             }
         }
     }
-    assert!(skipped > 1000 && computed > 1000, "skipped {skipped} steps, computed {computed}");
+    assert!(skipped > 1000 && computed > 500, "skipped {skipped} steps, computed {computed}");
     assert!(spared_manifolds >= 20, "the full computation kept {spared_manifolds} manifolds on skipped steps");
+}
+
+/// The lone rapier plant skips a step's contacts only on the clearance handed to it for that
+/// step: told (wrongly) that a robot pressed against an obstacle is far, it reports no contact
+/// for that step; stepped again without a clearance, it computes every pair again.
+#[test]
+fn the_rapier_plant_takes_a_clearance_for_one_step() {
+    let config = Config::default();
+    let obstacle = Obstacle::new(0.20, 0.0, 0.02);
+    let mut plant = RapierPlant::new(&config, Pose::new(0.0, 0.0, 0.0), &[obstacle]);
+    let push = WheelSpeeds { right: config.robot.wheel_speed_max, left: config.robot.wheel_speed_max };
+    while !plant.in_contact() {
+        plant.step(push);
+        assert!(plant.pose().x < 0.2, "never touched: {:?}", plant.pose());
+    }
+    plant.set_clearance(1.0);
+    plant.step(push);
+    assert!(!plant.in_contact(), "the step told the robot was far computed its contacts");
+    plant.step(push);
+    assert!(plant.in_contact(), "a clearance held for more than one step");
 }

@@ -200,3 +200,65 @@ fn skipping_far_contacts_changes_no_episode() {
         }
     }
 }
+
+/// The lone loop hands the plant, before every step, the robot's clearance at the pose the
+/// step starts from (what the plant may skip contact work on): once a step, equal to a fresh
+/// measurement at the plant's pose.
+#[test]
+fn the_loop_hands_the_plant_its_clearance_before_every_step() {
+    use hybridnav::math::{Pose, Real};
+    use hybridnav::paper::robot::WheelSpeeds;
+    use hybridnav::sim::certificate::Certificate;
+    use hybridnav::sim::episode::run_loop;
+    use hybridnav::sim::plant::{Plant, RapierPlant};
+
+    struct Recording<'a> {
+        plant: RapierPlant,
+        certificate: Certificate,
+        handed: &'a mut Vec<(Real, Real)>,
+        pending: bool,
+    }
+    impl Plant for Recording<'_> {
+        fn pose(&self) -> Pose {
+            self.plant.pose()
+        }
+        fn heading_trig(&self) -> (Real, Real) {
+            self.plant.heading_trig()
+        }
+        fn step(&mut self, wheels: WheelSpeeds) {
+            self.step_facing(wheels, self.plant.heading_trig());
+        }
+        fn step_facing(&mut self, wheels: WheelSpeeds, heading_trig: (Real, Real)) {
+            assert!(std::mem::take(&mut self.pending), "a step without a clearance");
+            self.plant.step_facing(wheels, heading_trig);
+        }
+        fn time_step(&self) -> Real {
+            self.plant.time_step()
+        }
+        fn set_clearance(&mut self, clearance: Real) {
+            assert!(!self.pending, "two clearances for one step");
+            self.pending = true;
+            let measured = self.certificate.clearance_at(self.plant.pose().position()).0;
+            self.handed.push((clearance, measured));
+            self.plant.set_clearance(clearance);
+        }
+    }
+
+    let config = Config::default();
+    let spec = spec(&config, Density::Dense, 30, 4, 1);
+    for (_, map) in spec.generate_all().unwrap() {
+        let mut handed = Vec::new();
+        let (rr, delta) = (config.robot.body_radius, config.selection.safety_margin);
+        let mut plant = Recording {
+            plant: RapierPlant::new(&config, map.start, &map.obstacles),
+            certificate: Certificate::new(&map.obstacles, rr, delta, map.start.position()),
+            handed: &mut handed,
+            pending: false,
+        };
+        let result = run_loop(&mut plant, &map, &spec.settings, |_| {});
+        assert_eq!(handed.len(), result.steps);
+        for (step, (clearance, measured)) in handed.iter().enumerate() {
+            assert!((clearance - measured).abs() <= 1e-9, "step {step}: handed {clearance}, measured {measured}");
+        }
+    }
+}

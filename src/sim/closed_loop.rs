@@ -152,8 +152,9 @@ where
         self.heading_trig
     }
 
-    /// The robot's clearance at [`ClosedLoop::pose`], exact (the certificate's, also at the
-    /// start): what [`Plant::set_clearance`] is given before the next step.
+    /// The robot's clearance at [`ClosedLoop::pose`], the certificate's exact measure (before
+    /// the first step, of the map's start, within 1e-12 m of the plant's first pose): what
+    /// [`Plant::set_clearance`] is given before the next step.
     pub fn clearance(&self) -> Real {
         self.certificate.last_clearance()
     }

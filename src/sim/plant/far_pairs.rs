@@ -6,11 +6,15 @@
 //! per obstacle near the robot's box, about a quarter of rapier's step, although a robot
 //! farther from every obstacle than its contact reach gets no contact point from it. The
 //! certificate measures that clearance exactly each step anyway, so the loop hands it to the
-//! body, and a robot beyond reach is flagged for rapier's pair filter, which then clears the
-//! pair without computing it (the solver sees no constraint either way). Results are the
-//! same bit for bit (every stress, BARN and paper-preset run of the README compared episode
-//! by episode). Measured (README, "Performance"): 12 % fewer instructions a batched robot-step
-//! on sparse maps, 8 % on dense ones; 1.13–1.18× the episodes per second at K = 16.
+//! body, and a robot beyond reach (of contact points, and of rapier's CCD sweep, which obeys
+//! the same filter) is flagged for rapier's pair filter, which then clears the pair without
+//! computing it: the solver sees no constraint either way. One difference remains inside
+//! rapier: a cleared pair forgets its contact-recycling base, so after a robot comes back
+//! within reach the two runs may recycle on different steps; that can matter only for a robot
+//! creeping below 0.4 mm a step without turning until it touches. Every stress, BARN and
+//! paper-preset run of the README gave the same results bit for bit, episode by episode.
+//! Measured (README, "Performance"): 11 % fewer instructions a step on sparse maps, 8.5 % on
+//! dense ones and 8 % on the ir-sim scenes; 1.13–1.18× the episodes per second at K = 16.
 
 use crate::math::Real;
 use rapier2d_f64::prelude::{ActiveHooks, ColliderHandle, PairFilterContext, PhysicsHooks, PhysicsWorld, SolverFlags};

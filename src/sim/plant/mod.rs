@@ -116,8 +116,8 @@ pub trait Plant {
         self.in_contact()
     }
 
-    /// Hands the plant the robot's clearance at [`Plant::pose`] (the certificate's, exact)
-    /// before the next step: a plant may skip contact work that cannot find anything there.
+    /// Hands the plant the robot's clearance at [`Plant::pose`] (the certificate's) for the
+    /// next step only: a plant may skip contact work that cannot find anything there.
     fn set_clearance(&mut self, clearance: Real) {
         let _ = clearance;
     }

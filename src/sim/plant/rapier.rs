@@ -190,18 +190,30 @@ impl RobotBody {
     }
 
     /// Hands the body its clearance at the pose the next step starts from (the certificate's,
-    /// in map coordinates): beyond the reach of rapier's contact points, and with
-    /// `plant.skip_far_contacts`, the next step computes no contact for it ([`far_pairs`]).
+    /// in map coordinates), after [`RobotBody::actuate`] and before every step: with
+    /// `plant.skip_far_contacts`, a robot beyond the reach of rapier's contact points and of
+    /// its CCD sweep computes no contact in the next step ([`far_pairs`]); otherwise, or
+    /// with `-∞`, every pair is computed.
     #[inline]
     pub fn set_clearance(&self, world: &mut PhysicsWorld, clearance: Real) {
         if self.skip_far_contacts {
-            far_pairs::flag_if_far(world, self.robot_collider, clearance, self.contact_reach);
+            // NOTE: rapier's CCD obeys the same pair filter. It sweeps a body whose step moves
+            // it more than half its CCD thickness (the ball's radius), after the solve, at the
+            // velocity the solver kept: with no contact, the one set here. A sweep reaches
+            // only obstacles within its travel, so twice the travel keeps every sweep clear of
+            // them (at the defaults a step travels at most 3 mm, below the contact reach).
+            let travel = world.integration_parameters.dt * world.bodies[self.robot].linvel().length();
+            let reach = self.contact_reach.max(2.0 * travel);
+            far_pairs::flag_if_far(world, self.robot_collider, clearance, reach);
         }
     }
 
     /// Whether the next step skips the robot's contact computation ([`RobotBody::set_clearance`]).
     pub fn skips_contacts(&self, world: &PhysicsWorld) -> bool {
-        world.colliders.get(self.robot_collider).is_some_and(|c| !c.active_hooks().is_empty())
+        world
+            .colliders
+            .get(self.robot_collider)
+            .is_some_and(|c| c.active_hooks().contains(ActiveHooks::FILTER_CONTACT_PAIRS))
     }
 
     /// How many contact manifolds rapier's last step kept for the robot (with or without
@@ -288,6 +300,8 @@ pub struct RapierPlant {
     pose: Pose,
     heading_trig: (Real, Real),
     actuated: bool,
+    /// The clearance [`Plant::set_clearance`] gave for the next step (`-∞`: none).
+    clearance: Real,
 }
 
 impl RapierPlant {
@@ -295,7 +309,7 @@ impl RapierPlant {
     pub fn new(config: &Config, start: Pose, obstacles: &[Obstacle]) -> Self {
         let (world, body) = RobotBody::alone(config, start, obstacles);
         let BodyReading { pose, heading_trig, .. } = body.read(&world);
-        Self { world, body, pose, heading_trig, actuated: false }
+        Self { world, body, pose, heading_trig, actuated: false, clearance: Real::NEG_INFINITY }
     }
 
     /// Whether the last step's wheel model changed the body's velocity (false when every
@@ -343,6 +357,9 @@ impl Plant for RapierPlant {
 
     fn step_facing(&mut self, wheels: WheelSpeeds, heading_trig: (Real, Real)) {
         self.actuated = self.body.actuate(&mut self.world, heading_trig, wheels);
+        // A clearance is good for one step: a plant stepped without one computes every pair.
+        let clearance = std::mem::replace(&mut self.clearance, Real::NEG_INFINITY);
+        self.body.set_clearance(&mut self.world, clearance);
         far_pairs::step(&mut self.world);
         let reading = self.body.read(&self.world);
         (self.pose, self.heading_trig) = (reading.pose, reading.heading_trig);
@@ -361,6 +378,6 @@ impl Plant for RapierPlant {
     }
 
     fn set_clearance(&mut self, clearance: Real) {
-        self.body.set_clearance(&mut self.world, clearance);
+        self.clearance = clearance;
     }
 }
