@@ -60,7 +60,8 @@ fn contact_check_spared_by_the_clearance_equals_the_full_walk() {
                 for step in 1..=260 {
                     let wheel = if step <= 200 { speed } else { -0.02 };
                     let trig = body.read(&world).heading_trig;
-                    let _ = body.actuate(&mut world, trig, WheelSpeeds { right: wheel, left: wheel });
+                    let _ =
+                        body.actuate(&mut world, trig, WheelSpeeds { right: wheel, left: wheel }, f64::NEG_INFINITY);
                     world.step();
                     certificate.observe(step as f64 * dt, body.pose(&world).position());
                     let full = body.contacts(&world);
@@ -172,9 +173,8 @@ fn skipping_far_contacts_changes_no_step() {
                     let wheels = if step * 10 <= steps * 8 { speed } else { -0.02 };
                     let wheels = WheelSpeeds { right: wheels, left: wheels };
                     let (trig, full_trig) = (body.read(&skipping).heading_trig, full_body.read(&full).heading_trig);
-                    let _ = body.actuate(&mut skipping, trig, wheels);
-                    let _ = full_body.actuate(&mut full, full_trig, wheels);
-                    body.set_clearance(&mut skipping, certificate.last_clearance());
+                    let _ = body.actuate(&mut skipping, trig, wheels, certificate.last_clearance());
+                    let _ = full_body.actuate(&mut full, full_trig, wheels, f64::NEG_INFINITY);
                     let skips = body.skips_contacts(&skipping);
                     far_pairs::step(&mut skipping);
                     full.step();

@@ -79,8 +79,7 @@ pub fn run_shared<'a>(
             let start = (start.pose, start.heading_trig);
             let mut run = ClosedLoop::new(map, config, noise_seed, controller.build(config), dt, start);
             if let Some(wheels) = run.command() {
-                let _ = body.actuate(world, run.heading_trig(), wheels);
-                body.set_clearance(world, run.clearance());
+                let _ = body.actuate(world, run.heading_trig(), wheels, run.clearance());
                 *slot = Some(Slot {
                     index,
                     noise_seed,
@@ -132,8 +131,7 @@ pub fn run_shared<'a>(
             } else {
                 match slot.run.command() {
                     Some(wheels) => {
-                        let _ = slot.body.actuate(&mut world, slot.run.heading_trig(), wheels);
-                        slot.body.set_clearance(&mut world, slot.run.clearance());
+                        let _ = slot.body.actuate(&mut world, slot.run.heading_trig(), wheels, slot.run.clearance());
                         false
                     }
                     None => {

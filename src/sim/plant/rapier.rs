@@ -165,8 +165,17 @@ impl RobotBody {
     /// The wheel model for the next step: applies the bounded impulses towards `wheels`;
     /// whether it changed the body's velocity (false when every correction was below the
     /// motor resolution). `(sin, cos)` are the body's rotation as [`RobotBody::read`] read it
-    /// since the last step (read once, and shared with the controller).
-    pub fn actuate(&self, world: &mut PhysicsWorld, (sin, cos): (Real, Real), wheels: WheelSpeeds) -> bool {
+    /// since the last step (read once, and shared with the controller). `clearance` is the
+    /// robot's at the pose the step starts from (the certificate's, in map coordinates; `-∞`
+    /// when not known): with `plant.skip_far_contacts`, a robot beyond the reach of rapier's
+    /// contact points and of its CCD sweep computes no contact in the step ([`far_pairs`]).
+    pub fn actuate(
+        &self,
+        world: &mut PhysicsWorld,
+        (sin, cos): (Real, Real),
+        wheels: WheelSpeeds,
+        clearance: Real,
+    ) -> bool {
         let (v_cmd, w_cmd) = wheels.to_unicycle(self.wheel_base);
         let body = &world.bodies[self.robot];
         debug_assert_eq!((sin, cos), (body.rotation().sin(), body.rotation().cos()), "a stale heading");
@@ -186,16 +195,14 @@ impl RobotBody {
             body.apply_impulse(to_glam((forward * dv + lateral * dlat) * self.mass), true);
             body.apply_torque_impulse(self.inertia * dw, true);
         }
+        self.skip_if_far(world, clearance);
         actuated
     }
 
-    /// Hands the body its clearance at the pose the next step starts from (the certificate's,
-    /// in map coordinates), after [`RobotBody::actuate`] and before every step: with
-    /// `plant.skip_far_contacts`, a robot beyond the reach of rapier's contact points and of
-    /// its CCD sweep computes no contact in the next step ([`far_pairs`]); otherwise, or
-    /// with `-∞`, every pair is computed.
+    /// Flags the robot's pairs for the step about to run as [`RobotBody::actuate`] says, at
+    /// the velocity the wheel model left.
     #[inline]
-    pub fn set_clearance(&self, world: &mut PhysicsWorld, clearance: Real) {
+    fn skip_if_far(&self, world: &mut PhysicsWorld, clearance: Real) {
         if self.skip_far_contacts {
             // NOTE: rapier's CCD obeys the same pair filter. It sweeps a body whose step moves
             // it more than half its CCD thickness (the ball's radius), after the solve, at the
@@ -208,7 +215,7 @@ impl RobotBody {
         }
     }
 
-    /// Whether the next step skips the robot's contact computation ([`RobotBody::set_clearance`]).
+    /// Whether the next step skips the robot's contact computation ([`RobotBody::actuate`]).
     pub fn skips_contacts(&self, world: &PhysicsWorld) -> bool {
         world
             .colliders
@@ -356,10 +363,9 @@ impl Plant for RapierPlant {
     }
 
     fn step_facing(&mut self, wheels: WheelSpeeds, heading_trig: (Real, Real)) {
-        self.actuated = self.body.actuate(&mut self.world, heading_trig, wheels);
         // A clearance is good for one step: a plant stepped without one computes every pair.
         let clearance = std::mem::replace(&mut self.clearance, Real::NEG_INFINITY);
-        self.body.set_clearance(&mut self.world, clearance);
+        self.actuated = self.body.actuate(&mut self.world, heading_trig, wheels, clearance);
         far_pairs::step(&mut self.world);
         let reading = self.body.read(&self.world);
         (self.pose, self.heading_trig) = (reading.pose, reading.heading_trig);
