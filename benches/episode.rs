@@ -6,7 +6,7 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use hybridnav::experiments::bench::fixtures::{record_episode, replay_shared};
 use hybridnav::experiments::bench::world_batch::{replay_alone, run_maps_alone, run_maps_shared};
-use hybridnav::experiments::stress::DEFAULT_WORLD_BATCH;
+use hybridnav::experiments::stress::default_world_batch;
 use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
 use hybridnav::sim::episode::{RunSettings, run_map};
 use hybridnav::{Config, ControllerKind, Map};
@@ -31,7 +31,7 @@ fn episodes(c: &mut Criterion) {
     let mut group = c.benchmark_group("world_batch");
     group.sample_size(10);
     group.throughput(Throughput::Elements(maps.len() as u64));
-    let k = DEFAULT_WORLD_BATCH;
+    let k = default_world_batch(&maps);
     group.bench_function("closed_loop_k1", |b| b.iter(|| run_maps_alone(black_box(&maps), &config)));
     group.bench_function(format!("closed_loop_k{k}"), |b| b.iter(|| run_maps_shared(black_box(&maps), &config, k)));
     let mut every_pair = config.clone();

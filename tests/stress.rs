@@ -66,6 +66,12 @@ fn world_batch_does_not_change_the_summary() {
     assert_eq!(one.deterministic_view(), run("5").deterministic_view());
     // The report says how the batch ran: robots that hit obstacles ran alone.
     assert_eq!((sixteen.world_batch, sixteen.ran_alone), (16, 0));
+    // Without the flag, K follows the maps' size: 64 for these, 16 for the BARN worlds.
+    let default = report(&hybridnav(&[BATCH, &["--jobs", "2"]].concat(), &[]));
+    assert_eq!((default.world_batch, default.ran_alone), (64, 0));
+    assert_eq!(one.deterministic_view(), default.deterministic_view());
+    let barn = concat!(env!("CARGO_MANIFEST_DIR"), "/maps/barn");
+    assert_eq!(report(&hybridnav(&["stress", barn, "--jobs", "1", "--json"], &[])).world_batch, 16);
     let paper = report(&hybridnav(&[BATCH, &["--jobs", "2", "--preset", "paper"]].concat(), &[]));
     assert!(paper.ran_alone > 0 && paper.summary.collisions > 0);
     let bad = hybridnav(&[BATCH, &["--world-batch", "0"]].concat(), &[]);

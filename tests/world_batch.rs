@@ -1,4 +1,7 @@
-use hybridnav::experiments::stress::{EpisodeRecord, Shard, StressSpec, run_batch, run_batch_counted};
+use hybridnav::experiments::stress::{
+    EpisodeRecord, MAX_WORLD_BATCH, MIN_WORLD_BATCH, Shard, StressSpec, default_world_batch, run_batch,
+    run_batch_counted,
+};
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::scenario::{ClutterSpec, Density, Map};
 use hybridnav::sim::episode::{Outcome, RunSettings, run_map};
@@ -42,8 +45,9 @@ fn shipped_barn() -> Vec<(usize, Map)> {
 }
 
 /// Every map's episode in a shared world equals its run in a world of its own, bit for bit:
-/// 150 sparse, 120 dense and the shipped BARN worlds, for K = 16 on two threads and K = 7 on
-/// one, against K = 1 (a world per episode, [`run_map`]).
+/// 150 sparse, 120 dense and the shipped BARN worlds, for the default K on two threads (64
+/// robots to a world for the generated maps, 6 for the BARN ones) and K = 7 on one, against
+/// K = 1 (a world per episode, [`run_map`]).
 #[test]
 fn shared_worlds_give_every_map_its_lone_result_bit_for_bit() {
     let config = Config::default();
@@ -59,8 +63,9 @@ fn shared_worlds_give_every_map_its_lone_result_bit_for_bit() {
         let lone = records(spec, maps, 1, 2);
         assert_eq!(lone.len(), maps.len());
         outcomes.extend(lone.iter().map(|r| r.outcome.label()));
-        let (batched, alone) = counted(spec, maps, 16, 2);
-        assert_eq!(batched, lone, "{name}: K = 16 differs from a world per episode");
+        let k = default_world_batch(maps.iter().map(|(_, m)| m));
+        let (batched, alone) = counted(spec, maps, k, 2);
+        assert_eq!(batched, lone, "{name}: K = {k} differs from a world per episode");
         // Shared for real: the default preset keeps robots off obstacles, so no episode was
         // handed back to run alone (which would give the lone result whatever the batch did).
         assert_eq!(alone, 0, "{name}: episodes ran alone");
@@ -68,6 +73,29 @@ fn shared_worlds_give_every_map_its_lone_result_bit_for_bit() {
     }
     // The maps cover more than easy runs: the dense and BARN ones include stuck robots.
     assert!(outcomes.contains("reached") && outcomes.contains("stuck"), "{outcomes:?}");
+}
+
+/// The default K keeps about 4096 obstacles in a world: 64 robots among generated sparse or
+/// dense maps, 16 among the BARN worlds (264 obstacles on average), never fewer than 16 nor
+/// more than 64.
+#[test]
+fn the_default_world_batch_follows_the_maps_size() {
+    let config = Config::default();
+    let sparse = spec(&config, Density::Sparse, 20, 40, 1).generate_all().unwrap();
+    let dense = spec(&config, Density::Dense, 30, 40, 1).generate_all().unwrap();
+    let k = |maps: &[(usize, Map)]| default_world_batch(maps.iter().map(|(_, m)| m));
+    assert_eq!((k(&sparse), k(&dense)), (64, 64));
+    assert_eq!(k(&shipped_barn()), 16);
+    let with = |n: usize| -> Vec<Map> {
+        sparse.iter().map(|(_, m)| Map { obstacles: vec![m.obstacles[0].clone(); n], ..m.clone() }).collect()
+    };
+    assert_eq!(default_world_batch(&with(100)), 40, "4096 / 100 obstacles");
+    let empty = with(0);
+    assert_eq!(default_world_batch(&empty), MAX_WORLD_BATCH);
+    assert_eq!(default_world_batch(&[]), MAX_WORLD_BATCH);
+    let huge: Vec<Map> =
+        shipped_barn().into_iter().map(|(_, m)| Map { obstacles: [&m.obstacles[..]; 4].concat(), ..m }).collect();
+    assert_eq!(default_world_batch(&huge), MIN_WORLD_BATCH);
 }
 
 /// The same with noisy, lagging, slower-than-the-step actuation (each episode its own noise

@@ -4,10 +4,11 @@ Each scene is a generated dense map (a Khepera-sized differential robot among 30
 ir-sim builds the same scene (robot disc, circles, 10 ms step, collision checks on) headless
 and is stepped with the commands hybridnav's controller sent in that scene, (v, w) from
 `hybridnav run MAP --trace`. hybridnav runs the same maps closed loop on one core
-(`hybridnav stress MAPS --jobs 1`), a world per episode (K = 1) and K per world. Prints one
+(`hybridnav stress MAPS --jobs 1`), a world per episode (K = 1) and K per world (`stress`'s
+default K unless `--world-batch` is given; the JSON says which). Prints one
 JSON object: ir-sim's step, hybridnav's closed-loop step (wall time per step) and the ratios,
 from `--repeats` interleaved rounds that time both sides (each round's figures, and their
-medians).
+medians; hybridnav's figure in a round is the median of `--hybridnav-runs` runs).
 """
 
 import argparse
@@ -92,15 +93,22 @@ def irsim_step_us(yaml_path, cmds):
     return 1e6 * elapsed / len(actions)
 
 
-def hybridnav_step_us(exe, maps_dir, world_batch):
-    """One one-core `stress` over the maps: wall time per step."""
-    out = subprocess.run(
-        [exe, "stress", str(maps_dir), "--jobs", "1", "--world-batch", str(world_batch), "--json"],
-        capture_output=True, text=True,
-    )
-    report = json.loads(out.stdout)
-    steps = sum(e["steps"] for e in report["episodes"])
-    return 1e6 * report["wall_time_s"] / steps
+def hybridnav_step_us(exe, maps_dir, world_batch, runs):
+    """The median of `runs` one-core `stress` runs over the maps (K = `world_batch`, or
+    stress's default when None): wall time per step, and the K the report says it ran. A
+    shared run lasts about a tenth of a second, against ir-sim's half minute a round, so one
+    run alone would be at the mercy of any short stall."""
+    batch = [] if world_batch is None else ["--world-batch", str(world_batch)]
+    times = []
+    for _ in range(runs):
+        out = subprocess.run(
+            [exe, "stress", str(maps_dir), "--jobs", "1", *batch, "--json"],
+            capture_output=True, text=True,
+        )
+        report = json.loads(out.stdout)
+        steps = sum(e["steps"] for e in report["episodes"])
+        times.append(1e6 * report["wall_time_s"] / steps)
+    return statistics.median(times), report["world_batch"]
 
 
 def main():
@@ -108,7 +116,8 @@ def main():
     p.add_argument("--hybridnav", required=True)
     p.add_argument("--seeds", type=int, default=48)
     p.add_argument("--repeats", type=int, default=3)
-    p.add_argument("--world-batch", type=int, default=16)
+    p.add_argument("--world-batch", type=int, default=None, help="K per world (default: stress's)")
+    p.add_argument("--hybridnav-runs", type=int, default=5, help="hybridnav runs per round (their median)")
     p.add_argument("--robot-radius", type=float, default=0.035)
     p.add_argument("--wheel-base", type=float, default=0.053)
     args = p.parse_args()
@@ -140,15 +149,14 @@ def main():
                 per_scene[seed].append(theirs)
                 irsim_total += theirs * len(cmds)
             theirs = irsim_total / steps_total
-            alone = hybridnav_step_us(exe, maps_dir, 1)
-            shared = hybridnav_step_us(exe, maps_dir, args.world_batch)
+            alone, _ = hybridnav_step_us(exe, maps_dir, 1, args.hybridnav_runs)
+            shared, k = hybridnav_step_us(exe, maps_dir, args.world_batch, args.hybridnav_runs)
             rounds.append({"irsim_step_us": theirs, "hybridnav_step_us_k1": alone,
-                           f"hybridnav_step_us_k{args.world_batch}": shared,
-                           "ratio_k1": theirs / alone, f"ratio_k{args.world_batch}": theirs / shared})
+                           "hybridnav_step_us_shared": shared,
+                           "ratio_k1": theirs / alone, "ratio_shared": theirs / shared})
     scenes = [{"seed": seed, "obstacles": n, "steps": len(cmds), "irsim_step_us": statistics.median(per_scene[seed])}
               for seed, n, _, cmds in worlds]
     median = lambda key: statistics.median(r[key] for r in rounds)
-    k = args.world_batch
     result = {
         "irsim_version": getattr(irsim, "__version__", ""),
         "scenes": scenes,
@@ -156,9 +164,10 @@ def main():
         "rounds": rounds,
         "irsim_step_us": median("irsim_step_us"),
         "hybridnav_step_us_k1": median("hybridnav_step_us_k1"),
-        f"hybridnav_step_us_k{k}": median(f"hybridnav_step_us_k{k}"),
+        "world_batch": k,
+        "hybridnav_step_us_shared": median("hybridnav_step_us_shared"),
         "ratio_k1": median("ratio_k1"),
-        f"ratio_k{k}": median(f"ratio_k{k}"),
+        "ratio_shared": median("ratio_shared"),
     }
     json.dump(result, sys.stdout, indent=1)
     print()

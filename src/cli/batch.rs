@@ -7,7 +7,7 @@ use hybridnav::controller::Tracker;
 use hybridnav::experiments::stress::shrink::write_failure;
 use hybridnav::experiments::stress::summary::{BatchSettings, UnloadedMap};
 use hybridnav::experiments::stress::{
-    DEFAULT_WORLD_BATCH, Shard, StressReport, StressSpec, run_batch, run_batch_counted,
+    MIN_WORLD_BATCH, Shard, StressReport, StressSpec, default_world_batch, run_batch, run_batch_counted,
 };
 use hybridnav::experiments::sweep::{SweepParam, run_sweep};
 use hybridnav::paper::action_selection::SelectionRule;
@@ -81,10 +81,11 @@ pub(crate) struct MapSetArgs {
     #[arg(long, value_name = "J")]
     jobs: Option<usize>,
     /// Episodes that share one rapier world, each in its own region (1: a world per
-    /// episode). The results do not depend on it.
-    #[arg(long, value_name = "K", default_value_t = DEFAULT_WORLD_BATCH,
+    /// episode; default: 64, fewer for maps of over 64 obstacles, down to 16). The results
+    /// do not depend on it.
+    #[arg(long, value_name = "K",
           value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=4096))]
-    world_batch: usize,
+    world_batch: Option<usize>,
 }
 
 /// The most maps one process runs: each is generated before the batch starts (about 1 KB
@@ -178,9 +179,16 @@ impl MapSetArgs {
         Ok(BatchMaps { maps, set: Some(set), unloaded })
     }
 
-    /// The batch of `maps` maps from `--seed`, `--world-batch` episodes to a rapier world.
+    /// The batch of `maps` maps from `--seed`, with `--world-batch` episodes to a rapier world
+    /// (when not given, [`MIN_WORLD_BATCH`] until [`MapSetArgs::world_batch`] settles it).
     fn spec(&self, maps: usize, clutter: ClutterSpec, settings: RunSettings, shard: Shard) -> StressSpec {
-        StressSpec { maps, seed: self.seed, clutter, settings, shard, world_batch: self.world_batch }
+        let world_batch = self.world_batch.unwrap_or(MIN_WORLD_BATCH);
+        StressSpec { maps, seed: self.seed, clutter, settings, shard, world_batch }
+    }
+
+    /// `--world-batch`, or the default for the loaded `maps` ([`default_world_batch`]).
+    fn world_batch(&self, maps: &[(usize, Map)]) -> usize {
+        self.world_batch.unwrap_or_else(|| default_world_batch(maps.iter().map(|(_, map)| map)))
     }
 
     /// The worker pool of `--jobs` threads.
@@ -321,9 +329,10 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         if args.compare { SelectionRule::Proposed } else { args.selection.map_or(config.selection.rule, Into::into) };
     let main = args.controllers.first().copied().unwrap_or(args.controller);
     let settings = RunSettings::new(config, Some(rule), main.into());
-    let spec = args.set.spec(count, clutter, settings, shard);
+    let mut spec = args.set.spec(count, clutter, settings, shard);
     let fingerprint = set.as_ref().map(MapSet::fingerprint);
     let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
+    spec.world_batch = args.set.world_batch(&batch_maps.maps);
     let maps = &batch_maps.maps;
     if let Some(dir) = &args.failures {
         std::fs::create_dir_all(dir)
@@ -531,8 +540,9 @@ pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
     let pool = args.set.pool()?;
     let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
     let settings = RunSettings::new(config, None, args.controller.into());
-    let spec = args.set.spec(count, clutter, settings, Shard::ALL);
+    let mut spec = args.set.spec(count, clutter, settings, Shard::ALL);
     let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
+    spec.world_batch = args.set.world_batch(&batch_maps.maps);
     let bar = ProgressBar::new((batch_maps.maps.len() * args.levels.len() * trackers.len()) as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} episodes, eta {eta}")
@@ -597,8 +607,9 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
     let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
     let rungs = ladder(&config);
     let settings = RunSettings::new(config.clone(), None, hybridnav::ControllerKind::Hybrid);
-    let spec = args.set.spec(count, clutter, settings, Shard::ALL);
+    let mut spec = args.set.spec(count, clutter, settings, Shard::ALL);
     let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
+    spec.world_batch = args.set.world_batch(&batch_maps.maps);
     let maps = &batch_maps.maps;
     let bar = ProgressBar::new((maps.len() * rungs.len()) as u64);
     bar.set_style(

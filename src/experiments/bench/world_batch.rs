@@ -7,6 +7,7 @@
 use super::fixtures::{BareWorld, RecordedEpisode, median, record_episode, replay_shared};
 use crate::config::Config;
 use crate::controller::ControllerKind;
+use crate::experiments::stress::default_world_batch;
 use crate::math::Real;
 use crate::scenario::{ClutterSpec, Density, Map, generate};
 use crate::sim::episode::{RunSettings, run_map};
@@ -90,9 +91,11 @@ fn seconds(f: impl FnOnce() -> usize) -> Real {
     t.elapsed().as_secs_f64()
 }
 
-/// The figures on `n` maps with K = `world_batch`, `rounds` interleaved rounds.
-pub fn world_batch_bench(config: &Config, n: usize, world_batch: usize, rounds: usize) -> WorldBatchBench {
+/// The figures on `n` maps with K = `world_batch` (by default, the maps'
+/// [`default_world_batch`]), `rounds` interleaved rounds.
+pub fn world_batch_bench(config: &Config, n: usize, world_batch: Option<usize>, rounds: usize) -> WorldBatchBench {
     let maps = sparse_maps(n, config);
+    let world_batch = world_batch.unwrap_or_else(|| default_world_batch(&maps));
     let episodes: Vec<RecordedEpisode> = maps.iter().map(|m| record_episode(m, config)).collect();
     let steps: usize = episodes.iter().map(|e| e.velocities.len()).sum();
     let mut every_pair = config.clone();

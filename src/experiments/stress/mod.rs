@@ -152,9 +152,30 @@ fn splitmix64(x: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// Episodes per rapier world by default (`--world-batch`): measured on 1000 sparse maps, the
-/// per-robot physics cost falls until about 16 robots share a world and flattens after.
-pub const DEFAULT_WORLD_BATCH: usize = 16;
+/// The most episodes [`default_world_batch`] puts in one rapier world.
+pub const MAX_WORLD_BATCH: usize = 64;
+
+/// The fewest episodes [`default_world_batch`] puts in one rapier world.
+pub const MIN_WORLD_BATCH: usize = 16;
+
+/// About how many obstacles [`default_world_batch`] lets one world hold.
+pub const WORLD_OBSTACLE_BUDGET: usize = 4096;
+
+/// Episodes per rapier world when `--world-batch` is not given: as many as keep about
+/// [`WORLD_OBSTACLE_BUDGET`] obstacles in the world at the maps' mean, within
+/// [`MIN_WORLD_BATCH`]..=[`MAX_WORLD_BATCH`]. The results do not depend on it.
+///
+/// NOTE: rapier's step costs a fixed 16 000 instructions or so a world plus about 3400 a
+/// robot, so larger worlds are cheaper a robot-step until the robots' obstacles, their
+/// compounds' trees and their controllers' state no longer fit the core's caches. Measured on
+/// one core, wall time against K = 16: 1000 sparse maps (20 obstacles) 0.92× at K = 32, 0.87×
+/// at 64, 0.92× at 128; 1000 dense maps (30) 0.98×, 0.92×, 0.94×; the 300 BARN worlds (264 on
+/// average) 1.08× at 32, 1.16× at 64, 1.38× at 128. Sparse and dense maps get 64, BARN's 16.
+pub fn default_world_batch<'a>(maps: impl IntoIterator<Item = &'a Map>) -> usize {
+    let (count, obstacles) = maps.into_iter().fold((0, 0), |(n, o), map| (n + 1, o + map.obstacles.len()));
+    let mean = obstacles.div_ceil(count.max(1)).max(1);
+    (WORLD_OBSTACLE_BUDGET / mean).clamp(MIN_WORLD_BATCH, MAX_WORLD_BATCH)
+}
 
 /// Runs `maps` with `rule`, in parallel on the current rayon pool, calling `tick` after each.
 /// The records come back in index order whatever the thread count or world batch.
