@@ -87,7 +87,7 @@ fn the_default_world_batch_follows_the_maps_size() {
     assert_eq!((k(&sparse), k(&dense)), (64, 64));
     assert_eq!(k(&shipped_barn()), 16);
     let with = |n: usize| -> Vec<Map> {
-        sparse.iter().map(|(_, m)| Map { obstacles: vec![m.obstacles[0].clone(); n], ..m.clone() }).collect()
+        sparse.iter().map(|(_, m)| Map { obstacles: vec![m.obstacles[0]; n], ..m.clone() }).collect()
     };
     assert_eq!(default_world_batch(&with(100)), 40, "4096 / 100 obstacles");
     let empty = with(0);
