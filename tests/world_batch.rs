@@ -46,7 +46,8 @@ fn shipped_barn() -> Vec<(usize, Map)> {
 
 /// Every map's episode in a shared world equals its run in a world of its own, bit for bit:
 /// 150 sparse, 120 dense and the shipped BARN worlds, for the default K on two threads (64
-/// robots to a world for the generated maps, 6 for the BARN ones) and K = 7 on one, against
+/// robots to a world for the sparse maps, 60 for the dense, 6 for the BARN ones: a world holds
+/// at most a thread's share) and K = 7 on one, against
 /// K = 1 (a world per episode, [`run_map`]).
 #[test]
 fn shared_worlds_give_every_map_its_lone_result_bit_for_bit() {

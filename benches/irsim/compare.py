@@ -121,6 +121,8 @@ def main():
     p.add_argument("--robot-radius", type=float, default=0.035)
     p.add_argument("--wheel-base", type=float, default=0.053)
     args = p.parse_args()
+    if args.hybridnav_runs < 1 or args.repeats < 1:
+        p.error("--hybridnav-runs and --repeats must be at least 1")
     exe = args.hybridnav
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)

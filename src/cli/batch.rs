@@ -158,9 +158,17 @@ impl MapSetArgs {
         }
     }
 
-    /// Generates or loads the maps `spec` owns. A file that does not load is reported on
-    /// stderr by path and skipped, or, with `--strict`, ends the command.
-    fn batch_maps(&self, spec: &StressSpec, set: Option<MapSet>, pool: &rayon::ThreadPool) -> Result<BatchMaps> {
+    /// Generates or loads the maps `spec` owns, and settles its world batch: `--world-batch`,
+    /// or the default for these maps ([`default_world_batch`]). A file that does not load is
+    /// reported on stderr by path and skipped, or, with `--strict`, ends the command.
+    fn batch_maps(&self, spec: &mut StressSpec, set: Option<MapSet>, pool: &rayon::ThreadPool) -> Result<BatchMaps> {
+        let batch = self.load_maps(spec, set, pool)?;
+        spec.world_batch =
+            self.world_batch.unwrap_or_else(|| default_world_batch(batch.maps.iter().map(|(_, map)| map)));
+        Ok(batch)
+    }
+
+    fn load_maps(&self, spec: &StressSpec, set: Option<MapSet>, pool: &rayon::ThreadPool) -> Result<BatchMaps> {
         let Some(set) = set else {
             return Ok(BatchMaps { maps: pool.install(|| spec.generate_all())?, set: None, unloaded: Vec::new() });
         };
@@ -179,16 +187,10 @@ impl MapSetArgs {
         Ok(BatchMaps { maps, set: Some(set), unloaded })
     }
 
-    /// The batch of `maps` maps from `--seed`, with `--world-batch` episodes to a rapier world
-    /// (when not given, [`MIN_WORLD_BATCH`] until [`MapSetArgs::world_batch`] settles it).
+    /// The batch of `maps` maps from `--seed`; its world batch is settled with its maps
+    /// ([`MapSetArgs::batch_maps`]).
     fn spec(&self, maps: usize, clutter: ClutterSpec, settings: RunSettings, shard: Shard) -> StressSpec {
-        let world_batch = self.world_batch.unwrap_or(MIN_WORLD_BATCH);
-        StressSpec { maps, seed: self.seed, clutter, settings, shard, world_batch }
-    }
-
-    /// `--world-batch`, or the default for the loaded `maps` ([`default_world_batch`]).
-    fn world_batch(&self, maps: &[(usize, Map)]) -> usize {
-        self.world_batch.unwrap_or_else(|| default_world_batch(maps.iter().map(|(_, map)| map)))
+        StressSpec { maps, seed: self.seed, clutter, settings, shard, world_batch: MIN_WORLD_BATCH }
     }
 
     /// The worker pool of `--jobs` threads.
@@ -331,8 +333,7 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
     let settings = RunSettings::new(config, Some(rule), main.into());
     let mut spec = args.set.spec(count, clutter, settings, shard);
     let fingerprint = set.as_ref().map(MapSet::fingerprint);
-    let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
-    spec.world_batch = args.set.world_batch(&batch_maps.maps);
+    let batch_maps = args.set.batch_maps(&mut spec, set, &pool)?;
     let maps = &batch_maps.maps;
     if let Some(dir) = &args.failures {
         std::fs::create_dir_all(dir)
@@ -541,8 +542,7 @@ pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
     let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
     let settings = RunSettings::new(config, None, args.controller.into());
     let mut spec = args.set.spec(count, clutter, settings, Shard::ALL);
-    let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
-    spec.world_batch = args.set.world_batch(&batch_maps.maps);
+    let batch_maps = args.set.batch_maps(&mut spec, set, &pool)?;
     let bar = ProgressBar::new((batch_maps.maps.len() * args.levels.len() * trackers.len()) as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} episodes, eta {eta}")
@@ -608,8 +608,7 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
     let rungs = ladder(&config);
     let settings = RunSettings::new(config.clone(), None, hybridnav::ControllerKind::Hybrid);
     let mut spec = args.set.spec(count, clutter, settings, Shard::ALL);
-    let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
-    spec.world_batch = args.set.world_batch(&batch_maps.maps);
+    let batch_maps = args.set.batch_maps(&mut spec, set, &pool)?;
     let maps = &batch_maps.maps;
     let bar = ProgressBar::new((maps.len() * rungs.len()) as u64);
     bar.set_style(

@@ -46,8 +46,8 @@ pub fn empty_world(config: &Config) -> PhysicsWorld {
     // stress run); a tree of a few dozen leaves needs no optimising. It only finds pairs:
     // the results are the same.
     world.broad_phase = BroadPhaseBvh::with_optimization_strategy(BvhOptimizationStrategy::None);
-    // NOTE: each leaf's fattened box keeps 2.5 mm of slack (a quarter of the length unit, the
-    // most rapier's adaptive margin gives) instead of 0.4 mm, so a robot travelling a few
+    // NOTE: each leaf's fattened box keeps 2.5 mm of slack (a quarter of the 1 cm length unit,
+    // the most rapier's adaptive margin gives) instead of 0.4 mm (4 % of it), so a robot travelling a few
     // millimetres a step moves its leaf every few steps instead of every step (broad phase
     // 640 -> 400 instructions a robot-step on the ir-sim scenes). A robot's pair with its
     // map's compound may appear a few millimetres earlier and vanish later, but it exists
