@@ -188,7 +188,7 @@ pub fn quick_bench(config: &Config) -> QuickBench {
         .into_iter()
         .map(|(name, map)| scene_bench(name, &record_episode(&map, config), config))
         .collect();
-    let world_batch = world_batch::world_batch_bench(config, 100, None, 3);
+    let world_batch = world_batch::world_batch_bench(config, 100, 3);
     QuickBench {
         fuzzy_step_ns,
         attraction_step_ns,

@@ -91,11 +91,11 @@ fn seconds(f: impl FnOnce() -> usize) -> Real {
     t.elapsed().as_secs_f64()
 }
 
-/// The figures on `n` maps with K = `world_batch` (by default, the maps'
-/// [`default_world_batch`]), `rounds` interleaved rounds.
-pub fn world_batch_bench(config: &Config, n: usize, world_batch: Option<usize>, rounds: usize) -> WorldBatchBench {
+/// The figures on `n` maps with K = the maps' [`default_world_batch`] (what `stress` runs
+/// them with), `rounds` interleaved rounds.
+pub fn world_batch_bench(config: &Config, n: usize, rounds: usize) -> WorldBatchBench {
     let maps = sparse_maps(n, config);
-    let world_batch = world_batch.unwrap_or_else(|| default_world_batch(&maps));
+    let world_batch = default_world_batch(&maps);
     let episodes: Vec<RecordedEpisode> = maps.iter().map(|m| record_episode(m, config)).collect();
     let steps: usize = episodes.iter().map(|e| e.velocities.len()).sum();
     let mut every_pair = config.clone();

@@ -14,7 +14,8 @@
 //! creeping below 0.4 mm a step without turning until it touches. Every stress, BARN and
 //! paper-preset run of the README gave the same results bit for bit, episode by episode.
 //! Measured (README, "Performance"): 11 % fewer instructions a step on sparse maps, 8.5 % on
-//! dense ones and 8 % on the ir-sim scenes; 1.13–1.18× the episodes per second at K = 16.
+//! dense ones and 8 % on the ir-sim scenes; 1.13–1.18× the episodes per second at K = 16,
+//! 1.14–1.16× at K = 64.
 
 use crate::math::Real;
 use rapier2d_f64::prelude::{ActiveHooks, ColliderHandle, PairFilterContext, PhysicsHooks, PhysicsWorld, SolverFlags};
