@@ -9,12 +9,19 @@ default K unless `--world-batch` is given; the JSON says which). Prints one
 JSON object: ir-sim's step, hybridnav's closed-loop step (wall time per step) and the ratios,
 from `--repeats` interleaved rounds that time both sides (each round's figures, and their
 medians; hybridnav's figure in a round is the median of `--hybridnav-runs` runs).
+
+Each hybridnav run follows `--warm-up` seconds of spinning on the core it then runs on (the
+script pins itself and the run to one core meanwhile; ir-sim runs unpinned, as it always
+did): a hybridnav run lasts a tenth of a second, and one started on a core that had been idle
+ran 10-15 % slower at the median here (single runs up to 1.8x), while ir-sim's timed loops
+run for half a second a scene on a busy core.
 """
 
 import argparse
 import contextlib
 import csv
 import json
+import os
 import re
 import statistics
 import subprocess
@@ -93,21 +100,34 @@ def irsim_step_us(yaml_path, cmds):
     return 1e6 * elapsed / len(actions)
 
 
-def hybridnav_step_us(exe, maps_dir, world_batch, runs):
+def warm_up(seconds):
+    """Keeps this process's core busy for `seconds` (pinned: the core its next child runs on)."""
+    end = time.perf_counter() + seconds
+    while time.perf_counter() < end:
+        pass
+
+
+def hybridnav_step_us(exe, maps_dir, world_batch, runs, warm):
     """The median of `runs` one-core `stress` runs over the maps (K = `world_batch`, or
     stress's default when None): wall time per step, and the K the report says it ran. A
     shared run lasts about a tenth of a second, against ir-sim's half minute a round, so one
     run alone would be at the mercy of any short stall."""
     batch = [] if world_batch is None else ["--world-batch", str(world_batch)]
     times = []
-    for _ in range(runs):
-        out = subprocess.run(
-            [exe, "stress", str(maps_dir), "--jobs", "1", *batch, "--json"],
-            capture_output=True, text=True,
-        )
-        report = json.loads(out.stdout)
-        steps = sum(e["steps"] for e in report["episodes"])
-        times.append(1e6 * report["wall_time_s"] / steps)
+    free = os.sched_getaffinity(0)
+    os.sched_setaffinity(0, {min(free)})
+    try:
+        for _ in range(runs):
+            warm_up(warm)
+            out = subprocess.run(
+                [exe, "stress", str(maps_dir), "--jobs", "1", *batch, "--json"],
+                capture_output=True, text=True,
+            )
+            report = json.loads(out.stdout)
+            steps = sum(e["steps"] for e in report["episodes"])
+            times.append(1e6 * report["wall_time_s"] / steps)
+    finally:
+        os.sched_setaffinity(0, free)
     return statistics.median(times), report["world_batch"]
 
 
@@ -118,11 +138,15 @@ def main():
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--world-batch", type=int, default=None, help="K per world (default: stress's)")
     p.add_argument("--hybridnav-runs", type=int, default=5, help="hybridnav runs per round (their median)")
+    p.add_argument("--warm-up", type=float, default=0.3, help="seconds of spinning before each hybridnav run")
     p.add_argument("--robot-radius", type=float, default=0.035)
     p.add_argument("--wheel-base", type=float, default=0.053)
     args = p.parse_args()
     if args.hybridnav_runs < 1 or args.repeats < 1:
         p.error("--hybridnav-runs and --repeats must be at least 1")
+    if args.warm_up < 0:
+        p.error("--warm-up must not be negative")
+
     exe = args.hybridnav
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
@@ -151,8 +175,8 @@ def main():
                 per_scene[seed].append(theirs)
                 irsim_total += theirs * len(cmds)
             theirs = irsim_total / steps_total
-            alone, _ = hybridnav_step_us(exe, maps_dir, 1, args.hybridnav_runs)
-            shared, k = hybridnav_step_us(exe, maps_dir, args.world_batch, args.hybridnav_runs)
+            alone, _ = hybridnav_step_us(exe, maps_dir, 1, args.hybridnav_runs, args.warm_up)
+            shared, k = hybridnav_step_us(exe, maps_dir, args.world_batch, args.hybridnav_runs, args.warm_up)
             rounds.append({"irsim_step_us": theirs, "hybridnav_step_us_k1": alone,
                            "hybridnav_step_us_shared": shared,
                            "ratio_k1": theirs / alone, "ratio_shared": theirs / shared})
@@ -163,6 +187,7 @@ def main():
         "irsim_version": getattr(irsim, "__version__", ""),
         "scenes": scenes,
         "steps": steps_total,
+        "warm_up_s": args.warm_up,
         "rounds": rounds,
         "irsim_step_us": median("irsim_step_us"),
         "hybridnav_step_us_k1": median("hybridnav_step_us_k1"),
