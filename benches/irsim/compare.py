@@ -8,19 +8,22 @@ and is stepped with the commands hybridnav's controller sent in that scene, (v, 
 default K unless `--world-batch` is given; the JSON says which). Prints one
 JSON object: ir-sim's step, hybridnav's closed-loop step (wall time per step) and the ratios,
 from `--repeats` interleaved rounds that time both sides (each round's figures, and their
-medians; hybridnav's figure in a round is the median of `--hybridnav-runs` runs).
+medians). hybridnav's figure in a round is the median of `--hybridnav-runs` runs, and also
+their mean (`_mean` keys): ir-sim's figure is a mean over its 48 timed loops, in which a stall
+counts, while a median of hybridnav's runs leaves a stalled run out.
 
-Each hybridnav run follows `--warm-up` seconds of spinning on the core it then runs on (the
-script pins itself and the run to one core meanwhile; ir-sim runs unpinned, as it always
-did): a hybridnav run lasts a tenth of a second, and one started on a core that had been idle
-ran 10-15 % slower at the median here (single runs up to 1.8x), while ir-sim's timed loops
-run for half a second a scene on a busy core.
+On Linux each hybridnav run follows `--warm-up` seconds of spinning on the core it then runs
+on (the script pins itself and the run to one core meanwhile, unless `--warm-up 0`; ir-sim
+runs unpinned, as it always did): a hybridnav run lasts about 70 ms, and one started on a core
+that had been idle ran 10-15 % slower at the median here (single runs up to 1.8x), while
+ir-sim's timed loops run for half a second a scene on a busy core.
 """
 
 import argparse
 import contextlib
 import csv
 import json
+import math
 import os
 import re
 import statistics
@@ -108,14 +111,18 @@ def warm_up(seconds):
 
 
 def hybridnav_step_us(exe, maps_dir, world_batch, runs, warm):
-    """The median of `runs` one-core `stress` runs over the maps (K = `world_batch`, or
-    stress's default when None): wall time per step, and the K the report says it ran. A
-    shared run lasts about a tenth of a second, against ir-sim's half minute a round, so one
-    run alone would be at the mercy of any short stall."""
+    """The median and the mean of `runs` one-core `stress` runs over the maps (K =
+    `world_batch`, or stress's default when None): wall time per step, and the K the report
+    says it ran. A shared run lasts about 70 ms, against ir-sim's half minute a round, so one
+    run alone would be at the mercy of any short stall. Each run follows `warm` seconds of
+    spinning on the core it runs on (pinned, where the platform allows, when `warm` > 0)."""
     batch = [] if world_batch is None else ["--world-batch", str(world_batch)]
     times = []
-    free = os.sched_getaffinity(0)
-    os.sched_setaffinity(0, {min(free)})
+    pin = warm > 0 and hasattr(os, "sched_setaffinity")
+    free = os.sched_getaffinity(0) if pin else None
+    if pin:
+        # The highest core allowed: core 0 often takes the interrupts.
+        os.sched_setaffinity(0, {max(free)})
     try:
         for _ in range(runs):
             warm_up(warm)
@@ -127,8 +134,9 @@ def hybridnav_step_us(exe, maps_dir, world_batch, runs, warm):
             steps = sum(e["steps"] for e in report["episodes"])
             times.append(1e6 * report["wall_time_s"] / steps)
     finally:
-        os.sched_setaffinity(0, free)
-    return statistics.median(times), report["world_batch"]
+        if pin:
+            os.sched_setaffinity(0, free)
+    return statistics.median(times), statistics.fmean(times), report["world_batch"]
 
 
 def main():
@@ -137,16 +145,15 @@ def main():
     p.add_argument("--seeds", type=int, default=48)
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--world-batch", type=int, default=None, help="K per world (default: stress's)")
-    p.add_argument("--hybridnav-runs", type=int, default=5, help="hybridnav runs per round (their median)")
+    p.add_argument("--hybridnav-runs", type=int, default=5, help="hybridnav runs per round (their median and mean)")
     p.add_argument("--warm-up", type=float, default=0.3, help="seconds of spinning before each hybridnav run")
     p.add_argument("--robot-radius", type=float, default=0.035)
     p.add_argument("--wheel-base", type=float, default=0.053)
     args = p.parse_args()
     if args.hybridnav_runs < 1 or args.repeats < 1:
         p.error("--hybridnav-runs and --repeats must be at least 1")
-    if args.warm_up < 0:
-        p.error("--warm-up must not be negative")
-
+    if not math.isfinite(args.warm_up) or args.warm_up < 0:
+        p.error("--warm-up must be a finite number of seconds, at least 0")
     exe = args.hybridnav
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
@@ -175,11 +182,14 @@ def main():
                 per_scene[seed].append(theirs)
                 irsim_total += theirs * len(cmds)
             theirs = irsim_total / steps_total
-            alone, _ = hybridnav_step_us(exe, maps_dir, 1, args.hybridnav_runs, args.warm_up)
-            shared, k = hybridnav_step_us(exe, maps_dir, args.world_batch, args.hybridnav_runs, args.warm_up)
-            rounds.append({"irsim_step_us": theirs, "hybridnav_step_us_k1": alone,
-                           "hybridnav_step_us_shared": shared,
-                           "ratio_k1": theirs / alone, "ratio_shared": theirs / shared})
+            alone, alone_mean, _ = hybridnav_step_us(exe, maps_dir, 1, args.hybridnav_runs, args.warm_up)
+            shared, shared_mean, k = hybridnav_step_us(
+                exe, maps_dir, args.world_batch, args.hybridnav_runs, args.warm_up)
+            rounds.append({"irsim_step_us": theirs,
+                           "hybridnav_step_us_k1": alone, "hybridnav_step_us_k1_mean": alone_mean,
+                           "hybridnav_step_us_shared": shared, "hybridnav_step_us_shared_mean": shared_mean,
+                           "ratio_k1": theirs / alone, "ratio_k1_mean": theirs / alone_mean,
+                           "ratio_shared": theirs / shared, "ratio_shared_mean": theirs / shared_mean})
     scenes = [{"seed": seed, "obstacles": n, "steps": len(cmds), "irsim_step_us": statistics.median(per_scene[seed])}
               for seed, n, _, cmds in worlds]
     median = lambda key: statistics.median(r[key] for r in rounds)
@@ -195,6 +205,10 @@ def main():
         "hybridnav_step_us_shared": median("hybridnav_step_us_shared"),
         "ratio_k1": median("ratio_k1"),
         "ratio_shared": median("ratio_shared"),
+        "hybridnav_step_us_k1_mean": median("hybridnav_step_us_k1_mean"),
+        "hybridnav_step_us_shared_mean": median("hybridnav_step_us_shared_mean"),
+        "ratio_k1_mean": median("ratio_k1_mean"),
+        "ratio_shared_mean": median("ratio_shared_mean"),
     }
     json.dump(result, sys.stdout, indent=1)
     print()
