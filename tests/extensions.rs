@@ -12,7 +12,7 @@ use hybridnav::{ControllerKind, experiments::stress::Shard};
 fn records(config: &Config, density: Density, obstacles: usize, maps: usize) -> Vec<(f64, String)> {
     let clutter = ClutterSpec::new(obstacles, density, config);
     let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
-    let spec = StressSpec { maps, seed: 11, clutter, settings, shard: Shard::ALL, world_batch: 16 };
+    let spec = StressSpec { maps, seed: 11, clutter, settings, shard: Shard::ALL, world_batch: Some(16) };
     let generated = spec.generate_all().expect("generates");
     run_batch(&spec, &generated, config.selection.rule, &|| {})
         .iter()

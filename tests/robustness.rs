@@ -149,7 +149,7 @@ fn the_safety_filter_keeps_lagged_actuators_clear_of_obstacles() {
         }
         let clutter = ClutterSpec::new(20, Density::Sparse, &config);
         let settings = hybridnav::sim::RunSettings::new(config, None, hybridnav::ControllerKind::Hybrid);
-        let spec = StressSpec { maps: 60, seed: 3, clutter, settings, shard: Shard::ALL, world_batch: 16 };
+        let spec = StressSpec { maps: 60, seed: 3, clutter, settings, shard: Shard::ALL, world_batch: Some(16) };
         let maps = spec.generate_all().unwrap();
         run_batch(&spec, &maps, hybridnav::paper::action_selection::SelectionRule::Proposed, &|| {})
             .iter()

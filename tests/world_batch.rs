@@ -20,14 +20,14 @@ fn deterministic(mut r: EpisodeRecord) -> EpisodeRecord {
 fn spec(config: &Config, density: Density, obstacles: usize, maps: usize, world_batch: usize) -> StressSpec {
     let clutter = ClutterSpec::new(obstacles, density, config);
     let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
-    StressSpec { maps, seed: 5, clutter, settings, shard: Shard::ALL, world_batch }
+    StressSpec { maps, seed: 5, clutter, settings, shard: Shard::ALL, world_batch: Some(world_batch) }
 }
 
 /// Runs `maps` with K = `world_batch` on `jobs` threads; the records and how many episodes
 /// ran again alone.
 fn counted(spec: &StressSpec, maps: &[(usize, Map)], world_batch: usize, jobs: usize) -> (Vec<EpisodeRecord>, usize) {
     let mut spec = spec.clone();
-    spec.world_batch = world_batch;
+    spec.world_batch = Some(world_batch);
     let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build().unwrap();
     let (records, alone) = pool.install(|| run_batch_counted(&spec, maps, spec.settings.config.selection.rule, &|| {}));
     (records.into_iter().map(deterministic).collect(), alone)
@@ -199,7 +199,7 @@ fn the_standard_rule_runs_the_same_in_shared_worlds() {
     let maps = spec.generate_all().unwrap();
     let run = |k: usize, rule: SelectionRule| {
         let mut spec = spec.clone();
-        spec.world_batch = k;
+        spec.world_batch = Some(k);
         run_batch(&spec, &maps, rule, &|| {}).into_iter().map(deterministic).collect::<Vec<_>>()
     };
     let standard = run(16, SelectionRule::Standard);

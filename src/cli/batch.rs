@@ -6,9 +6,7 @@ use clap::{Args, ValueEnum};
 use hybridnav::controller::Tracker;
 use hybridnav::experiments::stress::shrink::write_failure;
 use hybridnav::experiments::stress::summary::{BatchSettings, UnloadedMap};
-use hybridnav::experiments::stress::{
-    MIN_WORLD_BATCH, Shard, StressReport, StressSpec, default_world_batch, run_batch, run_batch_counted,
-};
+use hybridnav::experiments::stress::{Shard, StressReport, StressSpec, run_batch, run_batch_counted};
 use hybridnav::experiments::sweep::{SweepParam, run_sweep};
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
@@ -158,17 +156,9 @@ impl MapSetArgs {
         }
     }
 
-    /// Generates or loads the maps `spec` owns, and settles its world batch: `--world-batch`,
-    /// or the default for these maps ([`default_world_batch`]). A file that does not load is
-    /// reported on stderr by path and skipped, or, with `--strict`, ends the command.
-    fn batch_maps(&self, spec: &mut StressSpec, set: Option<MapSet>, pool: &rayon::ThreadPool) -> Result<BatchMaps> {
-        let batch = self.load_maps(spec, set, pool)?;
-        spec.world_batch =
-            self.world_batch.unwrap_or_else(|| default_world_batch(batch.maps.iter().map(|(_, map)| map)));
-        Ok(batch)
-    }
-
-    fn load_maps(&self, spec: &StressSpec, set: Option<MapSet>, pool: &rayon::ThreadPool) -> Result<BatchMaps> {
+    /// Generates or loads the maps `spec` owns. A file that does not load is reported on
+    /// stderr by path and skipped, or, with `--strict`, ends the command.
+    fn batch_maps(&self, spec: &StressSpec, set: Option<MapSet>, pool: &rayon::ThreadPool) -> Result<BatchMaps> {
         let Some(set) = set else {
             return Ok(BatchMaps { maps: pool.install(|| spec.generate_all())?, set: None, unloaded: Vec::new() });
         };
@@ -187,10 +177,10 @@ impl MapSetArgs {
         Ok(BatchMaps { maps, set: Some(set), unloaded })
     }
 
-    /// The batch of `maps` maps from `--seed`; its world batch is settled with its maps
-    /// ([`MapSetArgs::batch_maps`]).
+    /// The batch of `maps` maps from `--seed`, `--world-batch` episodes to a rapier world (by
+    /// default, the maps' own default).
     fn spec(&self, maps: usize, clutter: ClutterSpec, settings: RunSettings, shard: Shard) -> StressSpec {
-        StressSpec { maps, seed: self.seed, clutter, settings, shard, world_batch: MIN_WORLD_BATCH }
+        StressSpec { maps, seed: self.seed, clutter, settings, shard, world_batch: self.world_batch }
     }
 
     /// The worker pool of `--jobs` threads.
@@ -331,9 +321,9 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         if args.compare { SelectionRule::Proposed } else { args.selection.map_or(config.selection.rule, Into::into) };
     let main = args.controllers.first().copied().unwrap_or(args.controller);
     let settings = RunSettings::new(config, Some(rule), main.into());
-    let mut spec = args.set.spec(count, clutter, settings, shard);
+    let spec = args.set.spec(count, clutter, settings, shard);
     let fingerprint = set.as_ref().map(MapSet::fingerprint);
-    let batch_maps = args.set.batch_maps(&mut spec, set, &pool)?;
+    let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
     let maps = &batch_maps.maps;
     if let Some(dir) = &args.failures {
         std::fs::create_dir_all(dir)
@@ -371,7 +361,7 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         map_set: fingerprint,
     };
     let mut report = StressReport::new(batch, (shard != Shard::ALL).then_some(shard), episodes, compare_episodes, wall);
-    (report.world_batch, report.ran_alone) = (spec.world_batch, ran_alone);
+    (report.world_batch, report.ran_alone) = (spec.world_batch_for(maps), ran_alone);
     report.unloaded = batch_maps.unloaded.clone();
     let mut split_failures = Vec::new();
     if args.controllers.len() > 1 {
@@ -541,8 +531,8 @@ pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
     let pool = args.set.pool()?;
     let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
     let settings = RunSettings::new(config, None, args.controller.into());
-    let mut spec = args.set.spec(count, clutter, settings, Shard::ALL);
-    let batch_maps = args.set.batch_maps(&mut spec, set, &pool)?;
+    let spec = args.set.spec(count, clutter, settings, Shard::ALL);
+    let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
     let bar = ProgressBar::new((batch_maps.maps.len() * args.levels.len() * trackers.len()) as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} episodes, eta {eta}")
@@ -607,8 +597,8 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
     let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
     let rungs = ladder(&config);
     let settings = RunSettings::new(config.clone(), None, hybridnav::ControllerKind::Hybrid);
-    let mut spec = args.set.spec(count, clutter, settings, Shard::ALL);
-    let batch_maps = args.set.batch_maps(&mut spec, set, &pool)?;
+    let spec = args.set.spec(count, clutter, settings, Shard::ALL);
+    let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
     let maps = &batch_maps.maps;
     let bar = ProgressBar::new((maps.len() * rungs.len()) as u64);
     bar.set_style(

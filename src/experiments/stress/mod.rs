@@ -117,8 +117,9 @@ pub struct StressSpec {
     /// Which share of the maps this process runs.
     pub shard: Shard,
     /// Episodes that share one rapier world ([`crate::sim::world_batch`]); 1 runs each map
-    /// in its own world. The results are the same either way.
-    pub world_batch: usize,
+    /// in its own world, `None` the [`default_world_batch`] of the maps run. The results are
+    /// the same either way.
+    pub world_batch: Option<usize>,
 }
 
 impl StressSpec {
@@ -126,6 +127,11 @@ impl StressSpec {
     /// seeds do not share maps. `hybridnav gen --seed` with it rebuilds the map.
     pub fn map_seed(&self, index: usize) -> u64 {
         splitmix64(splitmix64(self.seed) ^ index as u64)
+    }
+
+    /// The world batch asked for `maps`: [`StressSpec::world_batch`], or their default.
+    pub fn world_batch_for(&self, maps: &[(usize, Map)]) -> usize {
+        self.world_batch.unwrap_or_else(|| default_world_batch(maps.iter().map(|(_, map)| map)))
     }
 
     /// The map of `index`.
@@ -199,7 +205,8 @@ pub fn run_batch_counted(
     let mut settings = spec.settings.clone();
     settings.config.selection.rule = rule;
     let top_speed = settings.config.robot.wheel_speed_max;
-    if spec.world_batch <= 1 || settings.plant != PlantKind::Rapier {
+    let world_batch = spec.world_batch_for(maps);
+    if world_batch <= 1 || settings.plant != PlantKind::Rapier {
         let records = maps
             .par_iter()
             .map(|(index, map)| {
@@ -217,7 +224,7 @@ pub fn run_batch_counted(
     let regions = Regions::for_maps(maps.iter().map(|(_, m)| (m.start.position(), &m.obstacles[..])), &settings.config);
     let queue = AtomicUsize::new(0);
     let workers = rayon::current_num_threads().clamp(1, maps.len().max(1));
-    let capacity = spec.world_batch.min(maps.len().div_ceil(workers)).max(1);
+    let capacity = world_batch.min(maps.len().div_ceil(workers)).max(1);
     let alone = AtomicUsize::new(0);
     let mut records: Vec<(usize, EpisodeRecord)> = (0..workers)
         .into_par_iter()
