@@ -3,14 +3,15 @@
 //! replaying real episodes of the two bench scenes.
 
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use hybridnav::controller::ObstacleSet;
+use hybridnav::config::Config;
+use hybridnav::controller::{HybridController, select};
 use hybridnav::experiments::bench::fixtures::{
     AvoidanceBench, fuzzy_inputs, probe_poses, record_episode, replay_scenes, scene,
 };
+use hybridnav::interface::ObstacleSet;
 use hybridnav::math::Vec2;
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::paper::attraction::AttractionController;
-use hybridnav::{Config, ControllerKind, HybridController};
 use std::hint::black_box;
 
 fn fuzzy(c: &mut Criterion) {
@@ -71,7 +72,16 @@ fn selection(c: &mut Criterion) {
                 i = (i + 1) & 1023;
                 let p = probes[i];
                 let heading = Vec2::new(p.heading.cos(), p.heading.sin());
-                set.select(SelectionRule::Proposed, black_box(p.position()), heading, target, None)
+                select(
+                    &set,
+                    &config.extensions,
+                    SelectionRule::Proposed,
+                    black_box(p.position()),
+                    heading,
+                    target,
+                    None,
+                    None,
+                )
             })
         });
     }
@@ -91,7 +101,7 @@ fn hybrid(c: &mut Criterion) {
         group.throughput(Throughput::Elements(episode.poses.len() as u64));
         group.bench_function(name, |b| {
             b.iter_batched(
-                || HybridController::new(&config, ControllerKind::Hybrid),
+                || HybridController::new(&config),
                 |mut controller| {
                     for (&p, &trig) in episode.poses.iter().zip(&episode.heading_trigs) {
                         black_box(controller.step_with_heading_trig(black_box(p), trig, target, &set, dt));
@@ -106,7 +116,7 @@ fn hybrid(c: &mut Criterion) {
 
 /// The DWA baseline's step (231 samples, 20 rollout steps each) at 30 and 300 obstacles.
 fn dwa(c: &mut Criterion) {
-    use hybridnav::controller::Controller;
+    use hybridnav::interface::Controller;
     let config = Config::default();
     let mut group = c.benchmark_group("dwa_step");
     for n in [30, 300] {

@@ -4,12 +4,14 @@
 //! with every contact pair computed (`plant.skip_far_contacts` off). Throughput is in episodes.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use hybridnav::config::Config;
 use hybridnav::experiments::bench::fixtures::{record_episode, replay_shared};
 use hybridnav::experiments::bench::world_batch::{replay_alone, run_maps_alone, run_maps_shared};
 use hybridnav::experiments::stress::default_world_batch;
-use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
-use hybridnav::sim::episode::{RunSettings, run_map};
-use hybridnav::{Config, ControllerKind, Map};
+use hybridnav::harness::ControllerKind;
+use hybridnav::harness::{RunSettings, run_map};
+use hybridnav::scenario::Map;
+use hybridnav::scenario::clutter::{Density, generate};
 use std::hint::black_box;
 
 fn episodes(c: &mut Criterion) {
@@ -20,7 +22,7 @@ fn episodes(c: &mut Criterion) {
     let mut group = c.benchmark_group("episode");
     group.sample_size(20);
     group.bench_function("cluttered_room", |b| b.iter(|| run_map(black_box(&room), &settings, |_| {})));
-    let spec = ClutterSpec::new(20, Density::Sparse, &config);
+    let spec = config.clutter_spec(20, Density::Sparse);
     let maps: Vec<Map> = (0..100).map(|s| generate(s, &spec).expect("sparse map")).collect();
     group.sample_size(10);
     group.bench_function("sparse_stress_100_maps", |b| {

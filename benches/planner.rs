@@ -3,11 +3,13 @@
 //! guided episode of that world (the share planning takes of an episode).
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use hybridnav::controller::ObstacleSet;
+use hybridnav::config::Config;
 use hybridnav::guidance::{Disc, GuidanceMode, TangentGraph};
-use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
-use hybridnav::sim::episode::{RunSettings, run_map};
-use hybridnav::{Config, ControllerKind, Map};
+use hybridnav::harness::ControllerKind;
+use hybridnav::harness::{RunSettings, run_map};
+use hybridnav::interface::ObstacleSet;
+use hybridnav::scenario::Map;
+use hybridnav::scenario::clutter::{Density, generate};
 use std::hint::black_box;
 
 fn discs(map: &Map, config: &Config) -> Vec<Disc> {
@@ -24,7 +26,7 @@ fn planner(c: &mut Criterion) {
     config.guidance.mode = GuidanceMode::Roadmap;
     let mut group = c.benchmark_group("plan");
     for n in [30usize, 300, 3000] {
-        let mut spec = ClutterSpec::new(n, Density::Dense, &config);
+        let mut spec = config.clutter_spec(n, Density::Dense);
         spec.side *= (n as f64 / 30.0).sqrt();
         let map = generate(0, &spec).expect("dense map");
         let discs = discs(&map, &config);

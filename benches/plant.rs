@@ -5,7 +5,7 @@
 //! replays the path through a fresh certificate. Throughput is in steps.
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
-use hybridnav::Config;
+use hybridnav::config::Config;
 use hybridnav::experiments::bench::fixtures::{BareWorld, record_episode, replay_scenes};
 use hybridnav::sim::certificate::Certificate;
 use hybridnav::sim::plant::{Plant, RapierPlant};

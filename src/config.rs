@@ -5,16 +5,20 @@
 //! preset it is read over (`hybridnav` unless `--preset paper`). Unknown fields are refused,
 //! and a key that moved names its new place.
 
-use crate::controller::TrackingParams;
+use crate::baselines::dwa::{DwaParams, DwaSetup};
+use crate::controller::{HybridParams, TrackingParams};
 use crate::error::{ConfigError, LoadError, parse_ron, read_text};
 use crate::extensions::Extensions;
-use crate::math::Real;
+use crate::guidance::{GuidanceParams, GuideSetup};
+use crate::interface::{IndexParams, IndexSetup, SensingParams};
+use crate::math::{Real, Vec2};
 use crate::paper::action_selection::SelectionParams;
 use crate::paper::fuzzy::FuzzyParams;
 use crate::paper::limit_cycle::LimitCycleParams;
 use crate::paper::robot::RobotParams;
 use crate::paper::sliding_mode::SlidingModeParams;
-use crate::sim::{DisturbanceParams, EpisodeParams, PlantParams};
+use crate::scenario::{ClutterSpec, Density, Obstacle};
+use crate::sim::{DisturbanceParams, EpisodeParams, PlantParams, SimParams, SimSettings};
 use serde::{Deserialize, Serialize};
 
 /// The whole configuration: robot, the paper's blocks, our extensions, plant and episode.
@@ -42,11 +46,11 @@ pub struct Config {
     /// Disturbances and model mismatch (all off by default).
     pub disturbance: DisturbanceParams,
     /// The DWA baseline (`--controller dwa`).
-    pub dwa: crate::baselines::dwa::DwaParams,
+    pub dwa: DwaParams,
     /// Global guidance (off by default).
-    pub guidance: crate::guidance::GuidanceParams,
+    pub guidance: GuidanceParams,
     /// What the robot senses (every obstacle by default).
-    pub sensing: crate::controller::SensingParams,
+    pub sensing: SensingParams,
 }
 
 /// A named starting configuration.
@@ -117,6 +121,12 @@ impl Config {
         Ok(())
     }
 
+    /// The clutter generator's default scene of `obstacles` at `density` for this robot (its
+    /// Rr and δ).
+    pub fn clutter_spec(&self, obstacles: usize, density: Density) -> ClutterSpec {
+        ClutterSpec::new(obstacles, density, self.robot.body_radius, self.selection.safety_margin)
+    }
+
     /// The plant's wheel base: the controller's L × (1 + `disturbance.wheelbase_mismatch`).
     pub fn plant_wheel_base(&self) -> Real {
         self.robot.wheel_base * (1.0 + self.disturbance.wheelbase_mismatch)
@@ -170,6 +180,94 @@ impl Config {
     /// The configuration as pretty RON.
     pub fn to_ron_string(&self) -> Result<String, ron::Error> {
         ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::default().struct_names(false))
+    }
+}
+
+// Each block reads its own part of the configuration through a view; these are the only
+// places that take the whole `Config` apart.
+
+impl<'a> From<&'a Config> for HybridParams<'a> {
+    fn from(c: &'a Config) -> Self {
+        HybridParams {
+            robot: &c.robot,
+            fuzzy: &c.fuzzy,
+            selection: &c.selection,
+            limit_cycle: &c.limit_cycle,
+            sliding_mode: &c.sliding_mode,
+            tracking: &c.tracking,
+            extensions: &c.extensions,
+            actuator_lag: c.disturbance.actuator_lag,
+        }
+    }
+}
+
+impl<'a> From<&'a Config> for DwaSetup<'a> {
+    fn from(c: &'a Config) -> Self {
+        DwaSetup {
+            params: &c.dwa,
+            robot: &c.robot,
+            max_linear_accel: c.plant.max_linear_accel,
+            max_angular_accel: c.plant.max_angular_accel,
+        }
+    }
+}
+
+impl<'a> From<&'a Config> for GuideSetup<'a> {
+    fn from(c: &'a Config) -> Self {
+        GuideSetup {
+            params: &c.guidance,
+            body_radius: c.robot.body_radius,
+            goal_tolerance: c.episode.goal_tolerance,
+            turn_reach: c.fuzzy.distance_centres[3],
+        }
+    }
+}
+
+impl From<&Config> for IndexParams {
+    fn from(c: &Config) -> Self {
+        IndexParams {
+            body_radius: c.robot.body_radius,
+            safety_margin: c.selection.safety_margin,
+            detection_margin: c.extensions.detection_margin.value(),
+            sensing_range: c.sensing.range,
+        }
+    }
+}
+
+impl<'a> From<&'a Config> for SimParams<'a> {
+    fn from(c: &'a Config) -> Self {
+        SimParams {
+            robot: &c.robot,
+            plant: &c.plant,
+            episode: &c.episode,
+            disturbance: &c.disturbance,
+            safety_margin: c.selection.safety_margin,
+            index: c.into(),
+            rc_shrink: &c.extensions.rc_shrink,
+            guide: c.into(),
+        }
+    }
+}
+
+impl<'a> From<&'a Config> for SimSettings<'a> {
+    fn from(c: &'a Config) -> Self {
+        SimSettings::new(c.into())
+    }
+}
+
+/// The index the controllers are handed: Rc = Rr + Ro + δ, shrunk round the target when
+/// `extensions.rc_shrink` is on.
+impl IndexSetup for Config {
+    fn index_params(&self) -> IndexParams {
+        self.into()
+    }
+
+    fn convergence_radius(&self, disc: &Obstacle, target: Option<Vec2>) -> Real {
+        let (rr, delta) = (self.robot.body_radius, self.selection.safety_margin);
+        match target {
+            Some(target) => self.extensions.rc_shrink.convergence_radius(disc, rr, delta, target),
+            None => disc.convergence_radius(rr, delta),
+        }
     }
 }
 

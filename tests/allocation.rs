@@ -1,10 +1,11 @@
 //! Zero heap allocations per control step and per certificate step after warm-up, counted by
 //! a global allocator that tallies the current thread's allocations only.
 
-use hybridnav::controller::ObstacleSet;
+use hybridnav::config::Config;
+use hybridnav::controller::HybridController;
 use hybridnav::experiments::bench::fixtures::{recorded_poses, scene};
+use hybridnav::interface::ObstacleSet;
 use hybridnav::sim::certificate::Certificate;
-use hybridnav::{Config, ControllerKind, HybridController};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -48,7 +49,7 @@ fn control_and_certificate_steps_allocate_nothing() {
         assert!(poses.len() > 500);
         let set = ObstacleSet::for_map(&map, &config);
         let target = map.target.to_vec();
-        let mut controller = HybridController::new(&config, ControllerKind::Hybrid);
+        let mut controller = HybridController::new(&config);
         let mut certificate = Certificate::new(
             &map.obstacles,
             config.robot.body_radius,
@@ -63,7 +64,7 @@ fn control_and_certificate_steps_allocate_nothing() {
         let mut avoided = 0;
         for (i, (p, trig)) in poses.iter().enumerate().skip(50) {
             let out = controller.step_with_heading_trig(*p, *trig, target, &set, 0.01);
-            avoided += usize::from(out.obstacle.is_some());
+            avoided += usize::from(out.diagnostics.obstacle.is_some());
             let _ = certificate.observe(i as f64 * 0.01, p.position());
         }
         assert!(avoided > 0, "the replay exercises avoidance");
@@ -74,7 +75,7 @@ fn control_and_certificate_steps_allocate_nothing() {
 /// The DWA baseline's step allocates nothing either.
 #[test]
 fn the_dwa_step_allocates_nothing() {
-    use hybridnav::controller::Controller;
+    use hybridnav::interface::Controller;
     let config = Config::default();
     let map = scene(300, 2);
     let set = ObstacleSet::for_map(&map, &config);

@@ -39,7 +39,7 @@ fn a_real_barn_world_imports_with_its_cylinders_start_goal_and_optimal_path() {
     let out_dir = scratch("import");
     let out = hybridnav(&["import", "barn", world.to_str().unwrap(), "-o", out_dir.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
-    let map = hybridnav::Map::load(&out_dir.join("barn-0.ron"), 0.035).expect("the imported map loads");
+    let map = hybridnav::scenario::Map::load(&out_dir.join("barn-0.ron"), 0.035).expect("the imported map loads");
     let k = 0.035 / 0.215;
     assert_eq!(map.obstacles.len(), 209);
     let first = map.obstacles[0];
@@ -69,7 +69,7 @@ fn a_real_barn_world_imports_with_its_cylinders_start_goal_and_optimal_path() {
         "0.35",
     ]);
     assert_eq!(out.status.code(), Some(0));
-    let wider = hybridnav::Map::load(&out_dir.join("barn-0.ron"), 0.035).unwrap();
+    let wider = hybridnav::scenario::Map::load(&out_dir.join("barn-0.ron"), 0.035).unwrap();
     assert!((wider.obstacles[0].radius - 0.075 * 0.1).abs() < 1e-12);
 }
 

@@ -1,10 +1,12 @@
 use crate::common::{run, shipped_maps};
+use hybridnav::config::Config;
+use hybridnav::harness::ControllerKind;
 use hybridnav::math::Vec2;
 use hybridnav::paper::action_selection::SelectionRule;
+use hybridnav::scenario::Map;
 use hybridnav::scenario::Obstacle;
 use hybridnav::sim::certificate::{Certificate, Verdict};
 use hybridnav::sim::episode::PlantKind;
-use hybridnav::{Config, ControllerKind, Map};
 
 /// Brute force: 64 samples per step of the recorded straight motion, every obstacle.
 fn brute_force_min(map: &Map, path: &[Vec2], rr: f64) -> f64 {

@@ -1,9 +1,9 @@
-use hybridnav::Config;
+use hybridnav::config::Config;
 use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
 use proptest::prelude::*;
 
 fn spec(n: usize, density: Density) -> ClutterSpec {
-    ClutterSpec::new(n, density, &Config::default())
+    Config::default().clutter_spec(n, density)
 }
 
 proptest! {

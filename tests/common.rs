@@ -1,8 +1,12 @@
 //! Shared helpers: shipped maps, runs on either plant.
 
+use hybridnav::config::Config;
+use hybridnav::config::Preset;
+use hybridnav::harness::ControllerKind;
+use hybridnav::harness::{RunSettings, run_map};
 use hybridnav::paper::action_selection::SelectionRule;
-use hybridnav::sim::episode::{EpisodeResult, PlantKind, RunSettings, StepRecord, run_map};
-use hybridnav::{Config, ControllerKind, Map, Preset};
+use hybridnav::scenario::Map;
+use hybridnav::sim::episode::{EpisodeResult, PlantKind, StepRecord};
 use std::path::{Path, PathBuf};
 
 /// Path of a shipped map.

@@ -1,4 +1,4 @@
-use hybridnav::Config;
+use hybridnav::config::Config;
 use hybridnav::error::LoadError;
 
 #[test]

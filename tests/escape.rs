@@ -2,13 +2,15 @@
 //! boundary and leaves it by the Bug-style rule; a finite sensing range.
 
 use crate::common::load;
-use hybridnav::ControllerKind;
 use hybridnav::config::Config;
-use hybridnav::controller::{HybridController, ObstacleSet};
+use hybridnav::controller::HybridController;
+use hybridnav::harness::ControllerKind;
+use hybridnav::harness::{RunSettings, run_map};
+use hybridnav::interface::ObstacleSet;
 use hybridnav::math::{Pose, Vec2};
 use hybridnav::scenario::{Map, Obstacle, Point};
 use hybridnav::sim::Verdict;
-use hybridnav::sim::episode::{Outcome, RunSettings, run_map};
+use hybridnav::sim::episode::Outcome;
 use hybridnav::sim::plant::{Plant, RapierPlant};
 
 fn without_escape() -> Config {
@@ -78,8 +80,8 @@ fn a_target_enclosed_by_a_ring_ends_stuck_without_contact() {
     let enclosed = map("ring", (cx, 0.0), ring);
     let config = Config::default();
     let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
-    let mut controller = HybridController::new(&config, ControllerKind::Hybrid);
-    let result = hybridnav::sim::episode::run_with(&enclosed, &settings, &mut controller, |_| {});
+    let mut controller = HybridController::new(&config);
+    let result = hybridnav::sim::run_with(&enclosed, &settings, &mut controller, |_| {});
     assert_eq!(result.outcome, Outcome::Stuck, "{result:?}");
     assert_ne!(result.verdict(), Verdict::Collision);
     assert!(result.sim_time_s < 0.75 * config.episode.time_limit, "ended at {} s", result.sim_time_s);
@@ -98,9 +100,9 @@ fn the_escape_state_is_reset_between_episodes_and_works_with_a_sensing_range() {
     let trap = u_trap();
     let config = Config::default();
     let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
-    let mut controller = HybridController::new(&config, ControllerKind::Hybrid);
-    let first = hybridnav::sim::episode::run_with(&trap, &settings, &mut controller, |_| {});
-    let second = hybridnav::sim::episode::run_with(&trap, &settings, &mut controller, |_| {});
+    let mut controller = HybridController::new(&config);
+    let first = hybridnav::sim::run_with(&trap, &settings, &mut controller, |_| {});
+    let second = hybridnav::sim::run_with(&trap, &settings, &mut controller, |_| {});
     assert_eq!(first.outcome, Outcome::Reached);
     assert_eq!((first.path_length_m, first.steps), (second.path_length_m, second.steps));
     let mut near_sighted = config;
@@ -140,7 +142,7 @@ fn follow(discs: Vec<Obstacle>, target: Vec2) -> Tracking {
     let scene = map("cluster", (target.x, target.y), discs);
     let obstacles = ObstacleSet::for_map(&scene, &config);
     let mut plant = RapierPlant::new(&config, scene.start, &scene.obstacles);
-    let mut controller = HybridController::new(&config, ControllerKind::Hybrid);
+    let mut controller = HybridController::new(&config);
     let dt = config.plant.time_step;
     let mut t = Tracking { deepest: f64::INFINITY, on_arcs: 0.0, arc_steps: 0, walked: 0.0, reached: false };
     let (mut following_for, mut on_disc_for, mut disc) = (0.0, 0.0, None);
@@ -169,7 +171,7 @@ fn follow(discs: Vec<Obstacle>, target: Vec2) -> Tracking {
         plant.step(out.wheels);
         assert!(!plant.in_contact(), "no contact");
     }
-    t.walked = hybridnav::controller::Controller::boundary_walked(&controller);
+    t.walked = hybridnav::interface::Controller::boundary_walked(&controller);
     t
 }
 
@@ -235,7 +237,7 @@ fn a_sensing_range_hides_obstacles_until_they_are_near() {
     for (k, config) in [Config::default(), near_sighted].iter().enumerate() {
         let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
         let result = run_map(&scene, &settings, |step| {
-            if first_turn[k].is_nan() && step.control.obstacle.is_some() {
+            if first_turn[k].is_nan() && step.control.diagnostics.obstacle.is_some() {
                 first_turn[k] = step.pose.x;
             }
         });
@@ -263,7 +265,7 @@ fn a_non_positive_sensing_range_is_refused_with_its_field() {
 fn behind_an_actuator_lag_the_escape_frees_the_robot_without_contact() {
     let mut config = Config::default();
     config.disturbance.actuator_lag = 0.4;
-    let spec = hybridnav::scenario::ClutterSpec::new(20, hybridnav::scenario::Density::Sparse, &config);
+    let spec = config.clutter_spec(20, hybridnav::scenario::Density::Sparse);
     let scene = hybridnav::scenario::clutter::generate(14338245340375353804, &spec).expect("generates");
     let with = run(&scene, &config);
     assert_eq!(with.outcome, Outcome::Reached, "{with:?}");
@@ -278,7 +280,7 @@ fn behind_an_actuator_lag_the_escape_frees_the_robot_without_contact() {
 #[test]
 fn the_virtual_target_waits_for_a_robot_held_back() {
     let mut config = Config::default();
-    let spec = hybridnav::scenario::ClutterSpec::new(30, hybridnav::scenario::Density::Dense, &config);
+    let spec = config.clutter_spec(30, hybridnav::scenario::Density::Dense);
     // One of the three dense maps (seed 0's 1000) that fail without the wait and reach with
     // it; chaotic runs move between builds, so such a map is found again by running both.
     let scene = hybridnav::scenario::clutter::generate(11268278098134814916, &spec).expect("generates");

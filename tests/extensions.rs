@@ -1,16 +1,18 @@
 use hybridnav::config::{Config, Preset};
-use hybridnav::controller::{HybridController, ObstacleSet};
+use hybridnav::controller::{HybridController, select};
+use hybridnav::experiments::stress::Shard;
 use hybridnav::experiments::stress::{StressSpec, run_batch};
 use hybridnav::extensions::Extension;
+use hybridnav::harness::ControllerKind;
+use hybridnav::harness::RunSettings;
+use hybridnav::interface::ObstacleSet;
 use hybridnav::math::{Pose, Vec2};
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::paper::limit_cycle::{Direction, LimitCycle};
-use hybridnav::scenario::{ClutterSpec, Density, Map, Obstacle, Point};
-use hybridnav::sim::episode::RunSettings;
-use hybridnav::{ControllerKind, experiments::stress::Shard};
+use hybridnav::scenario::{Density, Map, Obstacle, Point};
 
 fn records(config: &Config, density: Density, obstacles: usize, maps: usize) -> Vec<(f64, String)> {
-    let clutter = ClutterSpec::new(obstacles, density, config);
+    let clutter = config.clutter_spec(obstacles, density);
     let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
     let spec = StressSpec { maps, seed: 11, clutter, settings, shard: Shard::ALL, world_batch: Some(16) };
     let generated = spec.generate_all().expect("generates");
@@ -69,13 +71,13 @@ fn the_direction_latch_is_cleared_when_avoidance_ends() {
     let map = one_obstacle_map();
     let set = ObstacleSet::for_map(&map, &config);
     let target = map.target.to_vec();
-    let mut c = HybridController::new(&config, ControllerKind::Hybrid);
+    let mut c = HybridController::new(&config);
     assert!(config.extensions.inherit_direction.enabled);
     let approaching = c.step(Pose::new(0.1, 0.0, 0.0), target, &set, 0.01);
-    assert_eq!(approaching.obstacle, Some(0));
+    assert_eq!(approaching.diagnostics.obstacle, Some(0));
     assert!(c.latched().is_some(), "avoidance latches its cluster's direction");
     let past = c.step(Pose::new(0.33, 0.0, 0.0), target, &set, 0.01);
-    assert_eq!(past.obstacle, None, "the obstacle is behind: attraction");
+    assert_eq!(past.diagnostics.obstacle, None, "the obstacle is behind: attraction");
     assert_eq!(c.latched(), None, "the latch outlived the avoidance");
 }
 
@@ -97,7 +99,8 @@ fn urgency_alone_decides_whether_an_unseen_close_obstacle_is_avoided() {
         let mut config = Config::default();
         config.extensions.urgency.enabled = urgency;
         let set = ObstacleSet::for_map(&map, &config);
-        let pick = set.select(SelectionRule::Proposed, Vec2::zeros(), Vec2::new(1.0, 0.0), map.target.to_vec(), None);
+        let (x, rule) = (&config.extensions, SelectionRule::Proposed);
+        let pick = select(&set, x, rule, Vec2::zeros(), Vec2::new(1.0, 0.0), map.target.to_vec(), None, None);
         assert_eq!(pick.map(|a| a.index), urgency.then_some(0), "urgency {urgency}");
     }
 }

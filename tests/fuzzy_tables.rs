@@ -1,4 +1,4 @@
-use hybridnav::Config;
+use hybridnav::config::Config;
 use hybridnav::paper::attraction::AttractionController;
 use hybridnav::paper::fuzzy::{Level, SugenoInference, TABLE_1_RIGHT, TABLE_2_LEFT, TNorm};
 

@@ -1,12 +1,14 @@
 use crate::common::load;
+use hybridnav::config::Config;
 use hybridnav::guidance::{Disc, GuidanceMode, Piece, PlannedPath, TangentGraph, shortest_path};
+use hybridnav::harness::ControllerKind;
+use hybridnav::harness::{RunSettings, run_map};
 use hybridnav::math::{Pose, Real, Vec2};
-use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
+use hybridnav::scenario::clutter::{Density, generate};
 use hybridnav::scenario::map::Point;
 use hybridnav::scenario::{Map, Obstacle};
 use hybridnav::sim::certificate::Verdict;
-use hybridnav::sim::episode::{Outcome, RunSettings, run_map};
-use hybridnav::{Config, ControllerKind};
+use hybridnav::sim::episode::Outcome;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
 use std::collections::BinaryHeap;
@@ -269,7 +271,7 @@ fn guidance_finishes_a_barn_world_the_reactive_controller_does_not() {
 #[test]
 fn guided_dense_clutter_is_reached_and_deterministic() {
     let config = guided();
-    let spec = ClutterSpec::new(30, Density::Dense, &config);
+    let spec = config.clutter_spec(30, Density::Dense);
     let settings = RunSettings::new(config, None, ControllerKind::Hybrid);
     for seed in 0..12 {
         let map = generate(seed, &spec).expect("the generator places 30 obstacles");
@@ -331,7 +333,7 @@ fn a_failed_replan_waits_for_replan_after() {
         obstacles: ring,
         barn: None,
     };
-    let set = hybridnav::controller::ObstacleSet::for_map(&map, &config);
+    let set = hybridnav::interface::ObstacleSet::for_map(&map, &config);
     let mut guide = hybridnav::guidance::Guide::new(&map, &set, &config).expect("the straight line is free");
     let inside = Pose::new(0.5, 0.7, 0.0);
     let (dt, wait) = (0.01, config.guidance.replan_after);

@@ -3,7 +3,8 @@
 //! files (empty, binary garbage, 10⁵ obstacles), and random mutations of the shipped maps.
 
 use crate::common::{map_path, shipped_maps};
-use hybridnav::{Config, Map};
+use hybridnav::config::Config;
+use hybridnav::scenario::Map;
 use proptest::prelude::*;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -250,7 +251,7 @@ fn the_trace_streams_to_its_file_during_a_long_run() {
 /// among the small ones visits a handful of discs, not all of them.
 #[test]
 fn an_outsized_obstacle_among_small_ones_keeps_queries_local() {
-    use hybridnav::controller::{SpatialGrid, overlap_components};
+    use hybridnav::interface::{SpatialGrid, overlap_components};
     let mut map = hybridnav::experiments::bench::fixtures::scene(20_000, 3);
     map.obstacles.push(hybridnav::scenario::Obstacle::new(-1.0e5 - 1.0, 0.5, 1.0e5));
     let centres: Vec<_> = map.obstacles.iter().map(|o| o.centre()).collect();
@@ -316,9 +317,10 @@ fn a_step_through_an_obstacle_onto_the_target_is_a_collision() {
         obstacles: vec![hybridnav::scenario::Obstacle::new(0.15, 0.0, 0.02)],
         barn: None,
     };
-    let settings = hybridnav::sim::RunSettings::new(Config::default(), None, hybridnav::ControllerKind::Fuzzy);
+    let settings =
+        hybridnav::harness::RunSettings::new(Config::default(), None, hybridnav::harness::ControllerKind::Fuzzy);
     let mut plant = Teleport(map.start, Pose::new(0.3, 0.0, 0.0));
-    let r = hybridnav::sim::run_loop(&mut plant, &map, &settings, |_| {});
+    let r = hybridnav::harness::run_loop(&mut plant, &map, &settings, |_| {});
     assert_eq!(r.verdict(), hybridnav::sim::Verdict::Collision);
     assert_eq!(r.outcome, hybridnav::sim::Outcome::Collision, "{r:?}");
 }

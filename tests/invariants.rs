@@ -2,13 +2,16 @@
 //! non-finite input is refused before the controller, the plant never penetrates an obstacle
 //! deeper than rapier's penetration tolerance (its prediction distance).
 
-use hybridnav::controller::ObstacleSet;
+use hybridnav::config::Config;
+use hybridnav::controller::HybridController;
+use hybridnav::harness::ControllerKind;
+use hybridnav::interface::ObstacleSet;
 use hybridnav::math::Pose;
 use hybridnav::paper::robot::WheelSpeeds;
+use hybridnav::reference;
 use hybridnav::scenario::Obstacle;
 use hybridnav::scenario::map::{Map, Point};
 use hybridnav::sim::plant::{Plant, RapierPlant};
-use hybridnav::{Config, ControllerKind, HybridController};
 use proptest::prelude::*;
 
 fn coordinate() -> impl Strategy<Value = f64> {
@@ -42,7 +45,7 @@ proptest! {
         config.selection.rule = rule;
         let map = Map { name: None, start: poses[0], target: Point { x: target.0, y: target.1 }, obstacles, barn: None };
         let set = ObstacleSet::for_map(&map, &config);
-        let mut controller = HybridController::new(&config, ControllerKind::Hybrid);
+        let mut controller = HybridController::new(&config);
         let limit = config.robot.wheel_speed_max;
         for p in poses {
             let out = controller.step(p, map.target.to_vec(), &set, 0.01);
@@ -123,8 +126,8 @@ proptest! {
         let set = ObstacleSet::for_map(&map, &config);
         let target = map.target.to_vec();
         for p in hybridnav::experiments::bench::fixtures::probe_poses(&map, 50, seed) {
-            let grid = set.select_by_grid(rule, p.position(), target).map(|a| a.index);
-            let scan = set.select_by_scan(rule, p.position(), target).map(|a| a.index);
+            let grid = reference::select_by_grid(&set, rule, p.position(), target).map(|a| a.index);
+            let scan = reference::select_by_scan(&set, rule, p.position(), target).map(|a| a.index);
             prop_assert_eq!(grid, scan, "at {:?}", p);
         }
     }
@@ -142,8 +145,8 @@ proptest! {
         let mut urgent = 0;
         for p in hybridnav::experiments::bench::fixtures::probe_poses(&map, 200, seed) {
             let heading = hybridnav::math::Vec2::new(p.heading.cos(), p.heading.sin());
-            let grid = set.deepest_urgent_by_grid(p.position(), heading);
-            let scan = set.deepest_urgent_by_scan(p.position(), heading);
+            let grid = reference::deepest_urgent_by_grid(&set, p.position(), heading);
+            let scan = reference::deepest_urgent_by_scan(&set, p.position(), heading);
             prop_assert_eq!(grid, scan, "at {:?}", p);
             urgent += usize::from(scan.is_some());
         }
@@ -197,9 +200,10 @@ fn deterministic(mut r: hybridnav::sim::episode::EpisodeResult) -> hybridnav::si
 #[test]
 fn the_selection_watch_changes_no_result() {
     use hybridnav::guidance::GuidanceMode;
+    use hybridnav::harness::RunSettings;
     use hybridnav::paper::action_selection::SelectionRule;
-    use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
-    use hybridnav::sim::episode::{RunSettings, run_with};
+    use hybridnav::scenario::clutter::{Density, generate};
+    use hybridnav::sim::episode::run_with;
     let default = Config::default();
     let mut standard = default.clone();
     standard.selection.rule = SelectionRule::Standard;
@@ -207,16 +211,16 @@ fn the_selection_watch_changes_no_result() {
     guided.guidance.mode = GuidanceMode::Roadmap;
     let mut sensing = default.clone();
     sensing.sensing.range = Some(0.15);
-    let paper = Config::preset(hybridnav::Preset::Paper);
+    let paper = Config::preset(hybridnav::config::Preset::Paper);
     let mut watched = 0;
     for config in [default, standard, guided, sensing, paper] {
         let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
         for (density, obstacles) in [(Density::Sparse, 20), (Density::Dense, 30)] {
-            let spec = ClutterSpec::new(obstacles, density, &config);
+            let spec = config.clutter_spec(obstacles, density);
             for seed in 0..6 {
                 let map = generate(seed, &spec).expect("a map");
-                let mut with = HybridController::new(&config, ControllerKind::Hybrid);
-                let mut without = HybridController::new(&config, ControllerKind::Hybrid).without_watches();
+                let mut with = HybridController::new(&config);
+                let mut without = reference::without_watches(HybridController::new(&config));
                 let a = run_with(&map, &settings, &mut with, |_| {});
                 let b = run_with(&map, &settings, &mut without, |_| {});
                 assert_eq!(deterministic(a), deterministic(b), "{density:?} seed {seed}");
@@ -236,9 +240,9 @@ fn the_selection_watch_changes_no_result() {
     worlds.retain(|p| p.extension().is_some_and(|e| e == "ron"));
     for path in worlds {
         let map = Map::load(&path, config.robot.body_radius).expect("a shipped BARN world");
-        assert!(map.obstacles.len() > hybridnav::controller::SCAN_LIMIT, "{}: a small BARN world", path.display());
-        let mut with = HybridController::new(&config, ControllerKind::Hybrid);
-        let mut without = HybridController::new(&config, ControllerKind::Hybrid).without_watches();
+        assert!(map.obstacles.len() > hybridnav::interface::SCAN_LIMIT, "{}: a small BARN world", path.display());
+        let mut with = HybridController::new(&config);
+        let mut without = reference::without_watches(HybridController::new(&config));
         let a = run_with(&map, &settings, &mut with, |_| {});
         let b = run_with(&map, &settings, &mut without, |_| {});
         assert_eq!(deterministic(a), deterministic(b), "{}", path.display());

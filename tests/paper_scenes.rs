@@ -1,5 +1,5 @@
 use crate::common::{load, presets, run, run_with};
-use hybridnav::ControllerKind;
+use hybridnav::harness::ControllerKind;
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::sim::certificate::Verdict;
 use hybridnav::sim::episode::{EpisodeResult, Outcome, PlantKind, StepRecord};
@@ -91,7 +91,7 @@ fn pass_maps_go_round_on_the_side_equation_9_chooses() {
                 beside.iter().all(|&dy| (dy > 0.0) == expect_above),
                 "{preset} {name}: passed on the wrong side: {beside:?}"
             );
-            let direction = trace.iter().find_map(|s| s.control.direction).expect("avoided");
+            let direction = trace.iter().find_map(|s| s.control.diagnostics.direction).expect("avoided");
             assert_eq!(direction.label(), if expect_above { "cw" } else { "ccw" });
         }
     }
@@ -106,7 +106,7 @@ fn two_obstacles_in_a_row_are_avoided_one_after_the_other() {
         let (r, trace) = run_with(&map, &config, SelectionRule::Proposed, ControllerKind::Hybrid, PlantKind::Rapier);
         assert_eq!(r.outcome, Outcome::Reached, "{preset}: {r:?}");
         assert_ne!(r.verdict(), Verdict::Collision, "{preset}");
-        let mut avoided: Vec<usize> = trace.iter().filter_map(|s| s.control.obstacle).collect();
+        let mut avoided: Vec<usize> = trace.iter().filter_map(|s| s.control.diagnostics.obstacle).collect();
         avoided.dedup();
         assert_eq!(avoided, vec![0, 1], "{preset}");
     }

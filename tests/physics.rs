@@ -1,4 +1,6 @@
 use crate::common::{load, run};
+use hybridnav::config::Config;
+use hybridnav::harness::ControllerKind;
 use hybridnav::math::Pose;
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::paper::robot::WheelSpeeds;
@@ -6,7 +8,6 @@ use hybridnav::scenario::Obstacle;
 use hybridnav::sim::certificate::{Certificate, Verdict};
 use hybridnav::sim::episode::{Outcome, PlantKind};
 use hybridnav::sim::plant::{Plant, RapierPlant, RobotBody};
-use hybridnav::{Config, ControllerKind};
 
 /// A robot commanded straight into an obstacle at the hardware wheel limit is stopped by
 /// rapier's contact: it never passes through, and the contact is reported.

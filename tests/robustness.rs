@@ -2,14 +2,16 @@
 //! stay deterministic, and the sweep reports what it ran.
 
 use crate::common::{load, map_path};
+use hybridnav::config::Config;
 use hybridnav::controller::Tracker;
+use hybridnav::harness::ControllerKind;
+use hybridnav::harness::{RunSettings, run_map};
 use hybridnav::math::Pose;
 use hybridnav::paper::robot::WheelSpeeds;
 use hybridnav::sim::DisturbanceParams;
 use hybridnav::sim::disturbance::Disturbance;
-use hybridnav::sim::episode::{Outcome, RunSettings, run_map};
+use hybridnav::sim::episode::Outcome;
 use hybridnav::sim::plant::{Plant, RapierPlant};
-use hybridnav::{Config, ControllerKind};
 use std::process::Command;
 
 fn settings(config: Config, seed: u64) -> RunSettings {
@@ -140,15 +142,15 @@ fn bad_disturbance_options_exit_2() {
 #[test]
 fn the_safety_filter_keeps_lagged_actuators_clear_of_obstacles() {
     use hybridnav::experiments::stress::{Shard, StressSpec, run_batch};
-    use hybridnav::scenario::{ClutterSpec, Density};
+    use hybridnav::scenario::Density;
     let collisions = |blind: bool| {
         let mut config = Config::default();
         config.disturbance.actuator_lag = 0.4;
         if blind {
             config.extensions.safety_filter.actuator_lag = Some(0.0);
         }
-        let clutter = ClutterSpec::new(20, Density::Sparse, &config);
-        let settings = hybridnav::sim::RunSettings::new(config, None, hybridnav::ControllerKind::Hybrid);
+        let clutter = config.clutter_spec(20, Density::Sparse);
+        let settings = hybridnav::harness::RunSettings::new(config, None, hybridnav::harness::ControllerKind::Hybrid);
         let spec = StressSpec { maps: 60, seed: 3, clutter, settings, shard: Shard::ALL, world_batch: Some(16) };
         let maps = spec.generate_all().unwrap();
         run_batch(&spec, &maps, hybridnav::paper::action_selection::SelectionRule::Proposed, &|| {})

@@ -1,3 +1,5 @@
+use hybridnav::config::Config;
+use hybridnav::config::Preset;
 use hybridnav::controller::HybridController;
 use hybridnav::math::{Pose, Vec2};
 use hybridnav::paper::limit_cycle::{Direction, LimitCycle, Reference};
@@ -6,7 +8,6 @@ use hybridnav::paper::sliding_mode::{PAPER_KAPPA, SlidingModeParams};
 use hybridnav::paper::sliding_mode::{TrackingError, error_rate, sliding_mode_law};
 use hybridnav::scenario::Obstacle;
 use hybridnav::sim::plant::{Plant, RapierPlant};
-use hybridnav::{Config, ControllerKind, Preset};
 use proptest::prelude::*;
 
 /// Figures 11–12: Rc = 1, counter-clockwise, robot at (0.5, 0, π/4) with the initial error
@@ -75,7 +76,7 @@ fn lyapunov_run(config: &Config, direction: Direction, entry: f64, settle: f64) 
     let tangent = cycle.reference(start).heading();
     let pose = Pose::new(start.x, start.y, tangent + entry);
     let mut plant = RapierPlant::new(config, pose, &[obstacle]);
-    let mut controller = HybridController::new(config, ControllerKind::Hybrid);
+    let mut controller = HybridController::new(config);
     controller.start_avoidance(0, cycle, start);
     let dt = config.plant.time_step;
     let (phi1, phi2) = (config.sliding_mode.phi1, config.sliding_mode.phi2);
@@ -85,7 +86,7 @@ fn lyapunov_run(config: &Config, direction: Direction, entry: f64, settle: f64) 
     let mut touched = false;
     for step in 0..500 {
         let out = controller.behaviour_step(plant.pose(), Vec2::new(1.0, 1.0), dt);
-        let (s1, s2) = out.surfaces.expect("avoiding");
+        let (s1, s2) = out.diagnostics.surfaces.expect("avoiding");
         let v = 0.5 * (s1 * s1 + s2 * s2);
         let outside = s1.abs() > phi1 || s2.abs() > phi2;
         if let Some((v_prev, was_outside)) = previous

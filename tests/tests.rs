@@ -30,6 +30,8 @@ mod guidance;
 mod hostile;
 /// Invariants over random input.
 mod invariants;
+/// One direction of dependency between the top-level modules.
+mod layers;
 /// Figure 8 and the direction rule of eq. (8)–(9).
 mod limit_cycle;
 /// Figures 13–15 under both presets: proposed against standard, smoothness, clutter.

@@ -1,13 +1,16 @@
+use hybridnav::config::Config;
+use hybridnav::config::Preset;
 use hybridnav::experiments::stress::{
     EpisodeRecord, MAX_WORLD_BATCH, MIN_WORLD_BATCH, Shard, StressSpec, default_world_batch, run_batch,
     run_batch_counted,
 };
+use hybridnav::harness::ControllerKind;
+use hybridnav::harness::run_shared;
+use hybridnav::harness::{RunSettings, run_map};
 use hybridnav::paper::action_selection::SelectionRule;
-use hybridnav::scenario::{ClutterSpec, Density, Map};
-use hybridnav::sim::episode::{Outcome, RunSettings, run_map};
+use hybridnav::scenario::{Density, Map};
+use hybridnav::sim::episode::Outcome;
 use hybridnav::sim::plant::{Regions, region::FRAME_MIN};
-use hybridnav::sim::world_batch::run_shared;
-use hybridnav::{Config, ControllerKind, Preset};
 
 /// A record without its wall-clock fields: what must not depend on K.
 fn deterministic(mut r: EpisodeRecord) -> EpisodeRecord {
@@ -18,7 +21,7 @@ fn deterministic(mut r: EpisodeRecord) -> EpisodeRecord {
 }
 
 fn spec(config: &Config, density: Density, obstacles: usize, maps: usize, world_batch: usize) -> StressSpec {
-    let clutter = ClutterSpec::new(obstacles, density, config);
+    let clutter = config.clutter_spec(obstacles, density);
     let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
     StressSpec { maps, seed: 5, clutter, settings, shard: Shard::ALL, world_batch: Some(world_batch) }
 }
@@ -235,10 +238,10 @@ fn skipping_far_contacts_changes_no_episode() {
 /// measurement at the plant's pose.
 #[test]
 fn the_loop_hands_the_plant_its_clearance_before_every_step() {
+    use hybridnav::harness::run_loop;
     use hybridnav::math::{Pose, Real};
     use hybridnav::paper::robot::WheelSpeeds;
     use hybridnav::sim::certificate::Certificate;
-    use hybridnav::sim::episode::run_loop;
     use hybridnav::sim::plant::{Plant, RapierPlant};
 
     struct Recording<'a> {

@@ -12,10 +12,9 @@
 //! critic) keeps the robot making progress; the obstacle gain is scaled to clearances of
 //! centimetres. The defaults were tuned on generated sparse maps only (seed 0, 100 maps).
 
-use crate::config::Config;
-use crate::controller::{ControlOutput, Controller, Mode, ObstacleSet};
+use crate::interface::{ControlOutput, Controller, ObstacleSet};
 use crate::math::{ParamError, Pose, Real, Vec2, check_non_negative, check_positive, check_range, wrap_angle};
-use crate::paper::robot::WheelSpeeds;
+use crate::paper::robot::{RobotParams, WheelSpeeds};
 use serde::{Deserialize, Serialize};
 
 /// DWA's parameters (the config's `dwa` section).
@@ -95,17 +94,32 @@ pub struct Dwa {
     last: (Real, Real),
 }
 
+/// What DWA reads of the configuration: its own section, the robot, and the plant's
+/// acceleration limits; `&Config` converts into it.
+#[derive(Debug, Clone, Copy)]
+pub struct DwaSetup<'a> {
+    /// The `dwa` section.
+    pub params: &'a DwaParams,
+    /// Robot geometry and wheel limits.
+    pub robot: &'a RobotParams,
+    /// The plant's largest forward acceleration \[m/s²\].
+    pub max_linear_accel: Real,
+    /// The plant's largest angular acceleration \[rad/s²\].
+    pub max_angular_accel: Real,
+}
+
 impl Dwa {
     /// DWA for `config`: the window from the plant's acceleration limits, the top speed from
     /// the wheel limit.
-    pub fn new(config: &Config) -> Self {
+    pub fn new<'a>(setup: impl Into<DwaSetup<'a>>) -> Self {
+        let s = setup.into();
         Self {
-            params: config.dwa.clone(),
-            max_speed: config.robot.wheel_speed_max,
-            linear_accel: config.plant.max_linear_accel,
-            angular_accel: config.plant.max_angular_accel,
-            body_radius: config.robot.body_radius,
-            wheel_base: config.robot.wheel_base,
+            params: s.params.clone(),
+            max_speed: s.robot.wheel_speed_max,
+            linear_accel: s.max_linear_accel,
+            angular_accel: s.max_angular_accel,
+            body_radius: s.robot.body_radius,
+            wheel_base: s.robot.wheel_base,
             last: (0.0, 0.0),
         }
     }
@@ -181,14 +195,7 @@ impl Controller for Dwa {
         }
         let wheels = WheelSpeeds::from_unicycle(v, w, self.wheel_base).saturate(self.max_speed);
         self.last = wheels.to_unicycle(self.wheel_base);
-        ControlOutput {
-            wheels,
-            mode: Mode::Attraction,
-            obstacle: None,
-            direction: None,
-            tracking: None,
-            surfaces: None,
-        }
+        ControlOutput::new(wheels)
     }
 
     fn reset(&mut self) {

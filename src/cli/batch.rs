@@ -8,10 +8,10 @@ use hybridnav::experiments::stress::shrink::write_failure;
 use hybridnav::experiments::stress::summary::{BatchSettings, UnloadedMap};
 use hybridnav::experiments::stress::{Shard, StressReport, StressSpec, run_batch, run_batch_counted};
 use hybridnav::experiments::sweep::{SweepParam, run_sweep};
+use hybridnav::harness::RunSettings;
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
 use hybridnav::scenario::{Map, MapSet};
-use hybridnav::sim::episode::RunSettings;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -255,7 +255,7 @@ pub(crate) struct MergeArgs {
 
 pub(crate) fn gen_command(args: GenArgs) -> Result<ExitCode> {
     let config = args.config.load()?;
-    let spec = ClutterSpec::new(args.obstacles, args.density.into(), &config);
+    let spec = config.clutter_spec(args.obstacles, args.density.into());
     let map = generate(args.seed, &spec)?;
     let text = format!("{}\n", map.to_ron_string()?);
     match &args.output {
@@ -316,7 +316,7 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
     let count = args.set.count(&set, args.maps, 1000)?;
     check_batch_size(count, shard.owned_of(count))?;
     let pool = args.set.pool()?;
-    let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
+    let clutter = config.clutter_spec(args.set.obstacles, args.set.density.into());
     let rule =
         if args.compare { SelectionRule::Proposed } else { args.selection.map_or(config.selection.rule, Into::into) };
     let main = args.controllers.first().copied().unwrap_or(args.controller);
@@ -442,13 +442,13 @@ const MAX_REPLAYS: usize = 100;
 /// A failing episode run again (the same map, settings and noise seed: the same run) with its
 /// steps kept, as a replay.
 fn failure_replay(
-    map: &hybridnav::Map,
+    map: &hybridnav::scenario::Map,
     record: &hybridnav::experiments::stress::EpisodeRecord,
     batch: &RunSettings,
 ) -> hybridnav::output::html::ReplayData {
     let settings = hybridnav::experiments::stress::shrink::settings_of(record, batch);
     let mut steps = Vec::new();
-    let result = hybridnav::sim::episode::run_map(map, &settings, |r| steps.push(*r));
+    let result = hybridnav::harness::run_map(map, &settings, |r| steps.push(*r));
     let name = record.map.clone().unwrap_or_else(|| format!("map {} (seed {})", record.index, record.seed));
     let title = format!("{name}: {}, {}", result.outcome.label(), result.certificate.verdict.label());
     let planned = hybridnav::guidance::planned_line(map, &settings.config);
@@ -529,7 +529,7 @@ pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
     }
     let trackers: Vec<Tracker> = args.trackers.iter().map(|&t| t.into()).collect();
     let pool = args.set.pool()?;
-    let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
+    let clutter = config.clutter_spec(args.set.obstacles, args.set.density.into());
     let settings = RunSettings::new(config, None, args.controller.into());
     let spec = args.set.spec(count, clutter, settings, Shard::ALL);
     let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
@@ -594,9 +594,9 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
         config.selection.rule = rule.into();
     }
     let pool = args.set.pool()?;
-    let clutter = ClutterSpec::new(args.set.obstacles, args.set.density.into(), &config);
+    let clutter = config.clutter_spec(args.set.obstacles, args.set.density.into());
     let rungs = ladder(&config);
-    let settings = RunSettings::new(config.clone(), None, hybridnav::ControllerKind::Hybrid);
+    let settings = RunSettings::new(config.clone(), None, hybridnav::harness::ControllerKind::Hybrid);
     let spec = args.set.spec(count, clutter, settings, Shard::ALL);
     let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
     let maps = &batch_maps.maps;

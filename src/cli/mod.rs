@@ -8,8 +8,11 @@ mod slurm;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use hybridnav::config::Config;
+use hybridnav::config::Preset;
+use hybridnav::harness::ControllerKind;
 use hybridnav::paper::action_selection::SelectionRule;
-use hybridnav::{Config, ControllerKind, Map, Preset};
+use hybridnav::scenario::Map;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 

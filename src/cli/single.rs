@@ -9,9 +9,10 @@ const PLOT_STEPS: usize = 100_000;
 const GIF_FRAMES: usize = 80;
 const GIF_DELAY_MS: u32 = 100;
 use clap::Args;
-use hybridnav::Map;
+use hybridnav::harness::{RunSettings, run_map};
 use hybridnav::output::report::RunReport;
-use hybridnav::sim::episode::{RunSettings, StepRecord, run_map};
+use hybridnav::scenario::Map;
+use hybridnav::sim::episode::StepRecord;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -126,7 +127,7 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
     }
     if let Some(path) = &args.gif {
         let animation = hybridnav::output::gif::Animation { frames: GIF_FRAMES, delay_ms: GIF_DELAY_MS };
-        let set = hybridnav::controller::ObstacleSet::for_map(&map, c);
+        let set = hybridnav::interface::ObstacleSet::for_map(&map, c);
         let radii: Vec<f64> = (0..set.len()).map(|i| set.convergence_radius(i)).collect();
         hybridnav::output::gif::animate_run(&map, &records, planned, (rr, &radii), path, animation)
             .with_context(|| format!("{}: cannot write the GIF", path.display()))?;
@@ -148,7 +149,7 @@ pub(crate) fn check_command(args: CheckArgs) -> Result<ExitCode> {
     let (rr, delta) = (config.robot.body_radius, config.selection.safety_margin);
     let centres: Vec<_> = map.obstacles.iter().map(|o| o.centre()).collect();
     let radii: Vec<f64> = map.obstacles.iter().map(|o| o.convergence_radius(rr, delta)).collect();
-    let clusters = hybridnav::controller::overlap_components(&centres, &radii);
+    let clusters = hybridnav::interface::overlap_components(&centres, &radii);
     let mut sizes = std::collections::BTreeMap::<u32, usize>::new();
     for c in &clusters {
         *sizes.entry(*c).or_default() += 1;

@@ -1,65 +1,33 @@
 //! The shipped hybrid controller (Figure 2): the paper's blocks composed with our extensions,
 //! each behind its switch. One allocation-free call a step.
 
-mod clusters;
-mod interface;
-mod obstacle_set;
+//! The shipped hybrid controller (Figure 2): the paper's blocks composed with our extensions,
+//! each behind its switch. One allocation-free call a step. The fuzzy controller alone, the
+//! ablation's blind baseline, is [`FuzzyOnly`].
+
+mod fuzzy_only;
+mod params;
 mod pid_tracker;
-mod sensing;
-mod spatial_grid;
+mod selection;
 mod watch;
 
-pub use clusters::overlap_components;
-pub use interface::Controller;
-pub use obstacle_set::{ObstacleSet, SCAN_LIMIT};
+pub use fuzzy_only::FuzzyOnly;
+pub use params::HybridParams;
 pub use pid_tracker::{PidParams, PidState, Tracker, TrackingParams, pid_law};
-pub use sensing::SensingParams;
-pub use spatial_grid::{CellBlock, SpatialGrid};
+pub use selection::{URGENCY_SCAN_LIMIT, deepest_urgent, select};
+pub(crate) use selection::{deepest_urgent_by_grid, deepest_urgent_by_scan};
 pub use watch::{FilterWatch, SelectionWatch, WATCH_CAPACITY, WATCH_MAP_LIMIT, WATCH_REACH};
 
-use crate::config::Config;
-use crate::extensions::{ClusterLatch, Extensions, FollowStep, Following, GateState, LagModel, Progress};
+use crate::extensions::{ClusterLatch, Extensions, FollowStep, Following, GateState, LagModel, Progress, SafetyFilter};
+use crate::interface::{ControlOutput, Controller, Diagnostics, ObstacleSet};
 use crate::math::{Pose, Real, Vec2};
 use crate::paper::action_selection::SelectionRule;
 use crate::paper::attraction::{AttractionController, TargetInputs};
 use crate::paper::fuzzy::FuzzyParams;
-pub use crate::paper::hybrid::Mode;
+use crate::paper::hybrid::Mode;
 use crate::paper::limit_cycle::{Direction, LimitCycle, LimitCycleParams, choose_direction};
 use crate::paper::robot::WheelSpeeds;
 use crate::paper::sliding_mode::{SlidingModeParams, TrackingError, sliding_mode_step};
-use serde::{Deserialize, Serialize};
-
-/// Which controller drives.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum ControllerKind {
-    /// Fuzzy attraction plus limit-cycle avoidance (the paper).
-    #[default]
-    Hybrid,
-    /// The attraction controller alone, blind to obstacles (the ablation).
-    Fuzzy,
-    /// The Dynamic Window Approach baseline ([`crate::baselines::dwa`]).
-    Dwa,
-}
-
-impl ControllerKind {
-    /// `"hybrid"` or `"fuzzy"`.
-    pub fn label(self) -> &'static str {
-        match self {
-            ControllerKind::Hybrid => "hybrid",
-            ControllerKind::Fuzzy => "fuzzy",
-            ControllerKind::Dwa => "dwa",
-        }
-    }
-
-    /// The controller of this kind for `config`.
-    pub fn build(self, config: &Config) -> Box<dyn Controller + Send> {
-        match self {
-            ControllerKind::Hybrid | ControllerKind::Fuzzy => Box::new(HybridController::new(config, self)),
-            ControllerKind::Dwa => Box::new(crate::baselines::dwa::Dwa::new(config)),
-        }
-    }
-}
 
 impl Controller for HybridController {
     fn step(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) -> ControlOutput {
@@ -86,23 +54,6 @@ impl Controller for HybridController {
     }
 }
 
-/// What one control step commanded and why.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ControlOutput {
-    /// Saturated wheel commands.
-    pub wheels: WheelSpeeds,
-    /// The active behaviour.
-    pub mode: Mode,
-    /// The obstacle being avoided.
-    pub obstacle: Option<usize>,
-    /// The latched direction on its limit cycle.
-    pub direction: Option<Direction>,
-    /// Tracking error to the virtual target, eq. (13), during avoidance.
-    pub tracking: Option<TrackingError>,
-    /// The sliding surfaces (s1, s2) of eq. (18) during avoidance, with the κ in use.
-    pub surfaces: Option<(Real, Real)>,
-}
-
 /// The avoidance of one obstacle: its limit cycle with the latched direction and the virtual
 /// target moving on it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -120,11 +71,33 @@ pub struct Avoidance {
 }
 
 /// The hybrid controller with its small state (active avoidance, latch, progress).
+///
+/// # Example
+/// The controller in a robot loop of one's own: a unicycle driven by its wheel commands
+/// round an obstacle to the target.
+/// ```
+/// use hybridnav::prelude::*;
+/// let config = Config::default();
+/// let obstacles = [Obstacle { x: 0.30, y: 0.005, radius: 0.02 }];
+/// let set = ObstacleSet::new(&obstacles, &config);
+/// let mut controller = HybridController::new(&config);
+/// let (target, dt, wheel_base) = (Vec2::new(0.6, 0.0), 0.01, config.robot.wheel_base);
+/// let mut pose = Pose::new(0.0, 0.0, 0.0);
+/// let mut closest = Real::INFINITY;
+/// for _ in 0..3000 {
+///     let out = controller.step(pose, target, &set, dt);
+///     let (v, w) = out.wheels.to_unicycle(wheel_base);
+///     pose = Pose::new(pose.x + v * pose.heading.cos() * dt, pose.y + v * pose.heading.sin() * dt, pose.heading + w * dt);
+///     closest = closest.min((pose.position() - obstacles[0].centre()).norm() - 0.02 - config.robot.body_radius);
+///     if (pose.position() - target).norm() < 0.01 { break; }
+/// }
+/// assert!((pose.position() - target).norm() < 0.01, "reached");
+/// assert!(closest > 0.0, "never touched the obstacle");
+/// ```
 #[derive(Debug, Clone)]
 pub struct HybridController {
     attraction: AttractionController,
     fuzzy: FuzzyParams,
-    kind: ControllerKind,
     rule: SelectionRule,
     gains: SlidingModeParams,
     limit_cycle: LimitCycleParams,
@@ -132,6 +105,12 @@ pub struct HybridController {
     extensions: Extensions,
     wheel_base: Real,
     wheel_speed_max: Real,
+    body_radius: Real,
+    /// τ the safety filter accounts for \[s\].
+    filter_lag: Real,
+    /// The CBF speed limit over the obstacle set of this id, when `safety_filter` is on:
+    /// built at the first step on a set (one allocation an episode, not a step).
+    safety: Option<(u64, SafetyFilter)>,
     avoidance: Option<Avoidance>,
     latch: ClusterLatch,
     progress: Progress,
@@ -150,27 +129,29 @@ pub struct HybridController {
 }
 
 impl HybridController {
-    /// Builds the controller from a validated configuration.
-    pub fn new(config: &Config, kind: ControllerKind) -> Self {
+    /// The controller of a validated configuration: `HybridController::new(&config)`, or a
+    /// [`HybridParams`] assembled by hand.
+    pub fn new<'a>(params: impl Into<HybridParams<'a>>) -> Self {
+        let p = params.into();
+        let f = &p.extensions.safety_filter;
+        let lag = f.lag(p.actuator_lag);
         Self {
-            attraction: AttractionController::new(&config.fuzzy, &config.robot),
-            fuzzy: config.fuzzy.clone(),
-            kind,
-            rule: config.selection.rule,
-            gains: config.sliding_mode.clone(),
-            limit_cycle: config.limit_cycle.clone(),
-            tracking: config.tracking.clone(),
-            extensions: config.extensions.clone(),
-            wheel_base: config.robot.wheel_base,
-            wheel_speed_max: config.robot.wheel_speed_max,
+            attraction: AttractionController::new(p.fuzzy, p.robot),
+            fuzzy: p.fuzzy.clone(),
+            rule: p.selection.rule,
+            gains: p.sliding_mode.clone(),
+            limit_cycle: p.limit_cycle.clone(),
+            tracking: p.tracking.clone(),
+            extensions: p.extensions.clone(),
+            wheel_base: p.robot.wheel_base,
+            wheel_speed_max: p.robot.wheel_speed_max,
+            body_radius: p.robot.body_radius,
+            filter_lag: lag,
+            safety: None,
             avoidance: None,
             latch: ClusterLatch::default(),
             progress: Progress::default(),
-            actuators: {
-                let f = &config.extensions.safety_filter;
-                let lag = f.lag(config.disturbance.actuator_lag);
-                (f.enabled && lag > 0.0).then(|| LagModel::new(lag))
-            },
+            actuators: (f.enabled && lag > 0.0).then(|| LagModel::new(lag)),
             following: None,
             escape_progress: Progress::default(),
             walked: 0.0,
@@ -183,10 +164,31 @@ impl HybridController {
 
     /// The controller whose action selection tests every obstacle, and whose safety filter
     /// runs, every step, without the [`SelectionWatch`] and [`FilterWatch`]: the reference the
-    /// watches are tested against (the same results, bit for bit).
-    pub fn without_watches(mut self) -> Self {
+    /// watches are tested against ([`crate::reference`]).
+    pub(crate) fn without_watches(mut self) -> Self {
         self.watching = false;
         self
+    }
+
+    /// The CBF filter over `obstacles`, built when the set is new to this controller.
+    fn safety_filter_for(&mut self, obstacles: &ObstacleSet) -> Option<&SafetyFilter> {
+        let f = &self.extensions.safety_filter;
+        if !f.enabled {
+            return None;
+        }
+        if self.safety.as_ref().is_none_or(|(id, _)| *id != obstacles.id()) {
+            let limits = (f.floor, f.rate, self.filter_lag);
+            let filter = SafetyFilter::new(
+                obstacles.obstacles(),
+                self.body_radius,
+                limits,
+                self.wheel_base,
+                self.wheel_speed_max,
+            );
+            self.safety = Some((obstacles.id(), filter));
+            self.filter_watch = None;
+        }
+        self.safety.as_ref().map(|(_, filter)| filter)
     }
 
     /// The attraction controller.
@@ -261,15 +263,15 @@ impl HybridController {
         obstacles: &ObstacleSet,
         dt: Real,
     ) -> ControlOutput {
-        if self.kind == ControllerKind::Fuzzy {
-            return self.behave(pose, Some((sin, cos)), target, dt);
-        }
         let heading = Vec2::new(cos, sin);
         self.update_selection(pose.position(), heading, target, obstacles, dt);
         let mut output = self.behave(pose, Some((sin, cos)), target, dt);
-        if let Some(filter) = obstacles.safety_filter() {
-            let actual = self.actuators.map_or((0.0, 0.0), |m| m.actual());
-            output.wheels = if self.watching {
+        let actual = self.actuators.map_or((0.0, 0.0), |m| m.actual());
+        let watching = self.watching;
+        if self.safety_filter_for(obstacles).is_some()
+            && let Some((_, filter)) = self.safety.as_ref()
+        {
+            output.wheels = if watching {
                 FilterWatch::apply(&mut self.filter_watch, filter, (pose.position(), heading), output.wheels, actual)
             } else {
                 filter.apply(pose.position(), heading, output.wheels, actual)
@@ -297,14 +299,7 @@ impl HybridController {
                 let trig = heading_trig.unwrap_or_else(|| pose.heading.sin_cos());
                 let inputs =
                     x.far_field_turning.apply(TargetInputs::facing(pose.position(), trig, target), &self.fuzzy);
-                ControlOutput {
-                    wheels: self.attraction.command_for(inputs),
-                    mode: Mode::Attraction,
-                    obstacle: None,
-                    direction: None,
-                    tracking: None,
-                    surfaces: None,
-                }
+                ControlOutput::new(self.attraction.command_for(inputs))
             }
             Some(active) => {
                 let reference = active.cycle.reference(active.virtual_target);
@@ -328,11 +323,13 @@ impl HybridController {
                 active.virtual_target = active.cycle.advance_from(active.virtual_target, field_here, dt * gate * pace);
                 ControlOutput {
                     wheels: WheelSpeeds::from_unicycle(v, w, self.wheel_base).saturate(self.wheel_speed_max),
-                    mode: Mode::Avoidance,
-                    obstacle: Some(active.obstacle),
-                    direction: Some(active.cycle.direction),
-                    tracking: Some(error),
-                    surfaces: Some(surfaces),
+                    diagnostics: Diagnostics {
+                        mode: Mode::Avoidance,
+                        obstacle: Some(active.obstacle),
+                        direction: Some(active.cycle.direction),
+                        tracking: Some(error),
+                        surfaces: Some(surfaces),
+                    },
                 }
             }
         }
@@ -350,10 +347,8 @@ impl HybridController {
         if self.watching && !self.watch.is_some_and(|w| w.holds(obstacles, robot, target)) {
             self.watch = SelectionWatch::start(obstacles, self.rule, robot, target);
         }
-        let chosen = match &self.watch {
-            Some(watch) => obstacles.select_among(self.rule, robot, heading, target, active, watch.watched()),
-            None => obstacles.select(self.rule, robot, heading, target, active),
-        };
+        let among = self.watch.as_ref().map(SelectionWatch::watched);
+        let chosen = select(obstacles, &self.extensions, self.rule, robot, heading, target, active, among);
         let escape = &self.extensions.boundary_escape;
         if let Some(chosen) = chosen
             && escape.enabled

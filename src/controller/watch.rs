@@ -17,8 +17,8 @@
 //! which measured the obstacles around the robot every step (a quarter of a sparse stress
 //! step's controller work), is skipped; its last measurement bounds the clearances since.
 
-use super::ObstacleSet;
 use crate::extensions::SafetyFilter;
+use crate::interface::ObstacleSet;
 use crate::math::{Real, Vec2, distance_to_segment, l1_norm, rounding_allowance};
 use crate::paper::action_selection::SelectionRule;
 use crate::paper::robot::WheelSpeeds;

@@ -38,7 +38,7 @@ pub struct AblationRow {
 /// # Example
 /// ```
 /// use hybridnav::experiments::ablation::ladder;
-/// let rungs = ladder(&hybridnav::Config::default());
+/// let rungs = ladder(&hybridnav::config::Config::default());
 /// assert_eq!(rungs[0].label, "paper");
 /// assert_eq!(rungs.iter().filter(|r| r.label.starts_with("hybridnav −")).count(), 10);
 /// assert_eq!(rungs.iter().filter(|r| r.label.starts_with("hybridnav +")).count(), 1);

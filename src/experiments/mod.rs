@@ -2,6 +2,7 @@
 //! ablation ladder, timing, and the control surface.
 
 pub mod ablation;
+#[cfg(feature = "bench")]
 pub mod bench;
 pub mod stress;
 pub mod surface;

@@ -38,7 +38,7 @@
 //! boundary of a finite union of discs is finite). So the robot reaches a target that the
 //! union leaves reachable, or ends `stuck`, as Bug1/Bug2 do (Lumelsky & Stepanov 1987). The
 //! episode counts the boundary walked as progress (see
-//! [`crate::controller::Controller::boundary_walked`]), so a long walk is not cut short by the
+//! [`crate::interface::Controller::boundary_walked`]), so a long walk is not cut short by the
 //! stuck window. What breaks it:
 //! - a gap between discs narrower than the robot is a wall here even where the bodies leave
 //!   a way (the union is of convergence discs, Rc = Rr + Ro + δ), and a cluster's boundary
@@ -55,7 +55,7 @@
 //! limit cycle blocked): measured worse (dense 990/987/983 reached on seeds 0–2 against
 //! 995/996/992 for the stall, in a version with an unpin rule since dropped), it is not kept.
 
-use crate::controller::ObstacleSet;
+use crate::interface::ObstacleSet;
 use crate::math::{ParamError, Real, Vec2, check_positive};
 use crate::paper::action_selection::SelectionRule;
 use crate::paper::limit_cycle::{Direction, LimitCycle};

@@ -22,7 +22,7 @@
 //! vₐ and wₐ the speed and turn rate the actuators have (predicted by [`LagModel`] from the
 //! commands sent). For τ → 0 it is the first-order barrier.
 
-use crate::controller::SpatialGrid;
+use crate::interface::SpatialGrid;
 use crate::math::{ParamError, Real, Vec2, check_non_negative, check_positive, l1_norm, rounding_allowance};
 use crate::paper::robot::WheelSpeeds;
 use crate::scenario::Obstacle;

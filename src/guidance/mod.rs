@@ -39,8 +39,7 @@ pub use disc_grid::Disc;
 pub use path::Polyline;
 pub use tangent_graph::{DEFAULT_BUDGET, NoPlan, Piece, PlannedPath, TangentGraph};
 
-use crate::config::Config;
-use crate::controller::ObstacleSet;
+use crate::interface::{IndexSetup, ObstacleSet};
 use crate::math::{ParamError, Pose, Real, Vec2, check_non_negative, check_positive, check_range, wrap_angle};
 use crate::scenario::Map;
 use serde::{Deserialize, Serialize};
@@ -128,6 +127,20 @@ impl GuidanceParams {
     }
 }
 
+/// What a guide reads of the configuration: its own section and three values of other
+/// blocks; `&Config` converts into it.
+#[derive(Debug, Clone, Copy)]
+pub struct GuideSetup<'a> {
+    /// The `guidance` section.
+    pub params: &'a GuidanceParams,
+    /// Robot body radius Rr \[m\].
+    pub body_radius: Real,
+    /// The episode's goal tolerance \[m\]: the target needs only to be reached within it.
+    pub goal_tolerance: Real,
+    /// Where a carrot behind the robot is put \[m\]: the fuzzy L set's centre.
+    pub turn_reach: Real,
+}
+
 /// Progress along the path this much counts as progress \[m\].
 const PROGRESS: Real = 0.005;
 
@@ -156,10 +169,15 @@ impl Guide {
     /// Plans `map` from its start to its target among `obstacles` (whose convergence radii it
     /// grows by `margin`); the error says whether no path exists or the budget ran out, and
     /// how long it took.
-    pub fn new(map: &Map, obstacles: &ObstacleSet, config: &Config) -> Result<Self, (NoPlan, Duration)> {
+    pub fn new<'a>(
+        map: &Map,
+        obstacles: &ObstacleSet,
+        setup: impl Into<GuideSetup<'a>>,
+    ) -> Result<Self, (NoPlan, Duration)> {
         let started = Instant::now();
-        let params = config.guidance.clone();
-        let rr = config.robot.body_radius;
+        let setup = setup.into();
+        let params = setup.params.clone();
+        let rr = setup.body_radius;
         let discs: Vec<Disc> = obstacles
             .obstacles()
             .iter()
@@ -170,12 +188,8 @@ impl Guide {
         let target = map.target.to_vec();
         let start = map.start.position();
         // The target needs only to be reached within the goal tolerance.
-        let near_goal: Vec<Real> = obstacles
-            .obstacles()
-            .iter()
-            .zip(&contact)
-            .map(|(o, c)| (c - config.episode.goal_tolerance).max(o.radius))
-            .collect();
+        let near_goal: Vec<Real> =
+            obstacles.obstacles().iter().zip(&contact).map(|(o, c)| (c - setup.goal_tolerance).max(o.radius)).collect();
         let discs = fitted(&discs, &near_goal, target).unwrap_or(discs);
         let graph = TangentGraph::new(discs);
         let plan = match plan_from(&graph, &contact, start, target, params.budget) {
@@ -185,7 +199,7 @@ impl Guide {
         let line = Polyline::new(&plan, start);
         Ok(Self {
             params,
-            turn_reach: config.fuzzy.distance_centres[3],
+            turn_reach: setup.turn_reach,
             contact,
             graph,
             target,
@@ -293,15 +307,24 @@ impl Guide {
 
 /// The shortest path of `map` under `config` (the one guidance follows first) and its
 /// polyline, or why there is none.
-pub fn shortest_path(map: &Map, config: &Config) -> Result<(PlannedPath, Polyline), NoPlan> {
+pub fn shortest_path<'a, C>(map: &Map, config: &'a C) -> Result<(PlannedPath, Polyline), NoPlan>
+where
+    C: IndexSetup,
+    &'a C: Into<GuideSetup<'a>>,
+{
     let guide = Guide::new(map, &ObstacleSet::for_map(map, config), config).map_err(|(u, _)| u)?;
     Ok((guide.plan, guide.line))
 }
 
 /// The polyline a guided run of `map` follows first, for pictures: `None` without guidance
 /// or without a plan.
-pub fn planned_line(map: &Map, config: &Config) -> Option<Polyline> {
-    (config.guidance.mode == GuidanceMode::Roadmap).then(|| shortest_path(map, config).ok()).flatten().map(|(_, l)| l)
+pub fn planned_line<'a, C>(map: &Map, config: &'a C) -> Option<Polyline>
+where
+    C: IndexSetup,
+    &'a C: Into<GuideSetup<'a>>,
+{
+    let guided = config.into().params.mode == GuidanceMode::Roadmap;
+    guided.then(|| shortest_path(map, config).ok()).flatten().map(|(_, l)| l)
 }
 
 /// The shortest path from `from` to `to` on `graph`, with the discs that hold `from` first

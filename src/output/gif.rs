@@ -2,9 +2,9 @@
 //! slides: the obstacles and their convergence circles, the planned path when guided, the
 //! path so far coloured by mode, and the robot.
 
-use crate::controller::Mode;
 use crate::math::{Real, Vec2};
 use crate::output::plot::PlotError;
+use crate::paper::hybrid::Mode;
 use crate::scenario::Map;
 use crate::sim::episode::StepRecord;
 use plotters::prelude::*;
@@ -23,7 +23,7 @@ pub struct Animation {
 }
 
 /// Writes the GIF of `records` on `map` to `path`: the convergence circles of
-/// `convergence_radii` (the controller's, see [`crate::controller::ObstacleSet`]), the robot of
+/// `convergence_radii` (the controller's, see [`crate::interface::ObstacleSet`]), the robot of
 /// `body_radius`.
 pub fn animate_run(
     map: &Map,
@@ -56,7 +56,7 @@ pub fn animate_run(
     for f in 0..count {
         let upto = if records.is_empty() { 0 } else { (f * (records.len() - 1)) / (count - 1).max(1) };
         root.fill(&WHITE).map_err(|e| err(&e))?;
-        let active = records.get(upto).and_then(|r| r.control.obstacle);
+        let active = records.get(upto).and_then(|r| r.control.diagnostics.obstacle);
         for (i, o) in map.obstacles.iter().enumerate() {
             let c = px(o.centre());
             let ring = if Some(i) == active {
@@ -72,16 +72,16 @@ pub fn animate_run(
             root.draw(&PathElement::new(line, RGBColor(20, 150, 60).stroke_width(1))).map_err(|e| err(&e))?;
         }
         let mut run: Vec<(i32, i32)> = Vec::new();
-        let mut mode = records.first().map(|r| r.control.mode);
+        let mut mode = records.first().map(|r| r.control.diagnostics.mode);
         let colour =
             |m: Option<Mode>| if m == Some(Mode::Avoidance) { RGBColor(240, 140, 0) } else { RGBColor(30, 90, 220) };
         for r in records.iter().take(upto + 1) {
             run.push(px(r.pose.position()));
-            if Some(r.control.mode) != mode {
+            if Some(r.control.diagnostics.mode) != mode {
                 root.draw(&PathElement::new(std::mem::take(&mut run), colour(mode).stroke_width(2)))
                     .map_err(|e| err(&e))?;
                 run.push(px(r.pose.position()));
-                mode = Some(r.control.mode);
+                mode = Some(r.control.diagnostics.mode);
             }
         }
         root.draw(&PathElement::new(run, colour(mode).stroke_width(2))).map_err(|e| err(&e))?;

@@ -1,8 +1,8 @@
 //! SVG plots (plotters): a run's path over its map, and the fuzzy control surface.
 
-use crate::controller::Mode;
 use crate::experiments::surface::SurfacePoint;
 use crate::math::Real;
+use crate::paper::hybrid::Mode;
 use crate::scenario::map::Map;
 use crate::sim::episode::StepRecord;
 use plotters::prelude::*;
@@ -82,16 +82,16 @@ pub fn plot_run(
             chart.draw_series(DashedLineSeries::new(points.iter().map(|p| (p.x, p.y)), 4, 3, style)).map_err(err)?;
         }
         let mut segment: Vec<(Real, Real)> = Vec::new();
-        let mut mode = records.first().map(|r| r.control.mode);
+        let mut mode = records.first().map(|r| r.control.diagnostics.mode);
         let colour = |m: Option<Mode>| match m {
             Some(Mode::Avoidance) => RGBColor(240, 140, 0),
             _ => RGBColor(30, 90, 220),
         };
         for r in records {
-            if Some(r.control.mode) != mode {
+            if Some(r.control.diagnostics.mode) != mode {
                 segment.push((r.pose.x, r.pose.y));
                 chart.draw_series(LineSeries::new(segment.drain(..), colour(mode).stroke_width(2))).map_err(err)?;
-                mode = Some(r.control.mode);
+                mode = Some(r.control.diagnostics.mode);
             }
             segment.push((r.pose.x, r.pose.y));
         }

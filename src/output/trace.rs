@@ -51,9 +51,9 @@ impl<W: Write> TraceWriter<W> {
 fn write_row(out: &mut impl Write, r: &StepRecord) -> std::io::Result<()> {
     {
         let c = &r.control;
-        let obstacle = c.obstacle.map_or(String::new(), |i| i.to_string());
-        let direction = c.direction.map_or("", |d| d.label());
-        let (xe, ye, ae) = c.tracking.map_or((String::new(), String::new(), String::new()), |e| {
+        let obstacle = c.diagnostics.obstacle.map_or(String::new(), |i| i.to_string());
+        let direction = c.diagnostics.direction.map_or("", |d| d.label());
+        let (xe, ye, ae) = c.diagnostics.tracking.map_or((String::new(), String::new(), String::new()), |e| {
             (format!("{:.6}", e.x_e), format!("{:.6}", e.y_e), format!("{:.6}", e.alpha_e))
         });
         writeln!(
@@ -65,7 +65,7 @@ fn write_row(out: &mut impl Write, r: &StepRecord) -> std::io::Result<()> {
             r.pose.heading,
             c.wheels.right,
             c.wheels.left,
-            c.mode.label(),
+            c.diagnostics.mode.label(),
             obstacle,
             direction,
             xe,

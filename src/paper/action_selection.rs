@@ -1,6 +1,6 @@
 //! Action selection (§3.2): the rules that make an obstacle "annoying", and the paper's choice
 //! among the annoying ones. The per-map index that applies them fast is
-//! `crate::controller::ObstacleSet`.
+//! `crate::interface::ObstacleSet`.
 
 use crate::math::{ParamError, Real, Vec2, check_positive};
 use serde::{Deserialize, Serialize};

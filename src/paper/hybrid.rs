@@ -6,9 +6,10 @@
 use crate::paper::action_selection::Annoyance;
 
 /// The behaviour active in one step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Mode {
     /// Attraction to the target (§4.1).
+    #[default]
     Attraction,
     /// Obstacle avoidance on a limit cycle (§4.2).
     Avoidance,

@@ -43,6 +43,7 @@ pub struct BarnError {
     pub problem: String,
 }
 
+#[cfg(feature = "barn-import")]
 fn error(file: &str, element: impl Into<String>, problem: impl Into<String>) -> BarnError {
     BarnError { file: file.to_owned(), element: element.into(), problem: problem.into() }
 }
@@ -50,6 +51,7 @@ fn error(file: &str, element: impl Into<String>, problem: impl Into<String>) -> 
 /// The cylinders of a BARN world at full size, as (x, y, radius): the `<pose>` of each
 /// `unit_cylinder_*` model inside the world's `<state>`, the radius from the model's
 /// definition (`<collision>` … `<cylinder><radius>`).
+#[cfg(feature = "barn-import")]
 pub fn cylinders(sdf: &str, file: &str) -> Result<Vec<(Real, Real, Real)>, BarnError> {
     let doc = roxmltree::Document::parse(sdf).map_err(|e| {
         let pos = e.pos();
@@ -99,6 +101,7 @@ pub fn cylinders(sdf: &str, file: &str) -> Result<Vec<(Real, Real, Real)>, BarnE
 }
 
 /// The cells of a BARN path file (`path_N.npy`: int64, shape (K, 2)).
+#[cfg(feature = "barn-import")]
 pub fn path_cells(npy: &[u8], file: &str) -> Result<Vec<(i64, i64)>, BarnError> {
     let bad = |problem: String| error(file, "npy", problem);
     let reader = npyz::NpyFile::new(npy).map_err(|e| bad(format!("not a .npy file: {e}")))?;

@@ -51,17 +51,10 @@ pub struct ClutterSpec {
 }
 
 impl ClutterSpec {
-    /// The default scene for `obstacles` and `density`, with the robot of `config`.
-    pub fn new(obstacles: usize, density: Density, config: &crate::Config) -> Self {
-        Self {
-            obstacles,
-            density,
-            side: 1.0,
-            min_radius: 0.01,
-            max_radius: 0.04,
-            body_radius: config.robot.body_radius,
-            safety_margin: config.selection.safety_margin,
-        }
+    /// The default scene for `obstacles` and `density` for a robot of body radius Rr
+    /// `body_radius` and safety margin δ `safety_margin` \[m\].
+    pub fn new(obstacles: usize, density: Density, body_radius: Real, safety_margin: Real) -> Self {
+        Self { obstacles, density, side: 1.0, min_radius: 0.01, max_radius: 0.04, body_radius, safety_margin }
     }
 }
 

@@ -4,12 +4,13 @@
 //! plant ([`super::episode::run_map`]) and a shared world ([`super::world_batch`]) drive the
 //! same code, so their runs are the same.
 
-use crate::config::Config;
-use crate::controller::{ControlOutput, Controller, Mode, ObstacleSet};
 use crate::guidance::{GuidanceMode, Guide, NoPlan};
+use crate::interface::{ControlOutput, Controller, ObstacleSet};
 use crate::math::{Pose, Real, Vec2};
+use crate::paper::hybrid::Mode;
 use crate::paper::robot::WheelSpeeds;
 use crate::scenario::map::Map;
+use crate::sim::SimParams;
 use crate::sim::certificate::{Certificate, Verdict};
 use crate::sim::disturbance::Disturbance;
 use crate::sim::episode::{EpisodeResult, Outcome, PlanStatus, StepRecord};
@@ -24,7 +25,7 @@ pub const TIMING_SAMPLE: usize = 32;
 /// The state of one run between steps.
 pub struct ClosedLoop<'a, C> {
     map: &'a Map,
-    config: &'a Config,
+    params: SimParams<'a>,
     controller: C,
     target: Vec2,
     obstacles: ObstacleSet,
@@ -75,21 +76,20 @@ where
     /// noise from `noise_seed`; plans first under guidance.
     pub fn new(
         map: &'a Map,
-        config: &'a Config,
+        params: SimParams<'a>,
         noise_seed: u64,
         controller: C,
         dt: Real,
         (pose, heading_trig): (Pose, (Real, Real)),
     ) -> Self {
-        let c = config;
+        let c = params;
         let target = map.target.to_vec();
-        let obstacles = ObstacleSet::for_map(map, c);
-        let certificate =
-            Certificate::new(&map.obstacles, c.robot.body_radius, c.selection.safety_margin, map.start.position());
+        let obstacles = ObstacleSet::for_map(map, &c);
+        let certificate = Certificate::new(&map.obstacles, c.robot.body_radius, c.safety_margin, map.start.position());
         let mut failed_plan_ms = 0.0;
-        let (guide, plan) = match c.guidance.mode {
+        let (guide, plan) = match c.guide.params.mode {
             GuidanceMode::None => (None, PlanStatus::Off),
-            GuidanceMode::Roadmap => match Guide::new(map, &obstacles, c) {
+            GuidanceMode::Roadmap => match Guide::new(map, &obstacles, c.guide) {
                 Ok(guide) => (Some(guide), PlanStatus::Planned),
                 Err((why, spent)) => {
                     failed_plan_ms = spent.as_secs_f64() * 1e3;
@@ -103,7 +103,7 @@ where
         let stuck_steps = ((c.episode.stuck_window / dt).round() as usize).max(1);
         Self {
             map,
-            config,
+            params,
             controller,
             target,
             obstacles,
@@ -172,7 +172,7 @@ where
         if self.outcome.is_some() {
             return None;
         }
-        let c = self.config;
+        let c = self.params;
         let steps = self.steps;
         let distance = (self.pose.position() - self.target).norm();
         self.best = self.best.min(self.guide.as_ref().map_or(distance, Guide::remaining));
@@ -236,7 +236,7 @@ where
             }
         };
         if let Some(prev) = self.last {
-            if prev.mode != control.mode {
+            if prev.diagnostics.mode != control.diagnostics.mode {
                 self.switches += 1;
             }
             let accel =
@@ -244,10 +244,12 @@ where
                     / dt;
             self.max_accel = self.max_accel.max(accel);
         }
-        if control.mode == Mode::Avoidance && self.last.is_none_or(|p| p.obstacle != control.obstacle) {
+        if control.diagnostics.mode == Mode::Avoidance
+            && self.last.is_none_or(|p| p.diagnostics.obstacle != control.diagnostics.obstacle)
+        {
             self.activations += 1;
         }
-        if let Some(e) = control.tracking {
+        if let Some(e) = control.diagnostics.tracking {
             let distance = e.distance();
             self.max_tracking = self.max_tracking.max(distance);
             self.tracking_sum += distance;

@@ -1,11 +1,10 @@
 //! The closed loop (Figure 2) and its outcome (SPEC §7). Outcomes are values, not errors.
 
-use crate::config::Config;
-use crate::controller::{ControlOutput, Controller, ControllerKind};
+use crate::interface::{ControlOutput, Controller};
 use crate::math::{ParamError, check_finite, check_positive, check_range};
 use crate::math::{Pose, Real};
-use crate::paper::action_selection::SelectionRule;
 use crate::scenario::map::Map;
+use crate::sim::SimParams;
 use crate::sim::certificate::{CertificateReport, Verdict};
 use crate::sim::closed_loop::ClosedLoop;
 use crate::sim::plant::{KinematicPlant, Plant, RapierPlant};
@@ -186,87 +185,61 @@ pub enum PlantKind {
     Kinematic,
 }
 
-/// Everything one run needs besides the map: the config and the choices a CLI user makes.
-#[derive(Debug, Clone)]
-pub struct RunSettings {
-    /// The validated configuration.
-    pub config: Config,
-    /// Hybrid or fuzzy-only.
-    pub controller: ControllerKind,
+/// One run's simulation settings: what the loop reads of the configuration, the plant, and
+/// the seed of its disturbance noise; `&Config` converts into it (rapier plant, seed 0).
+#[derive(Debug, Clone, Copy)]
+pub struct SimSettings<'a> {
+    /// What the plant, the certificate and the loop read of the configuration.
+    pub params: SimParams<'a>,
     /// Plant.
     pub plant: PlantKind,
     /// Seed of this run's disturbance noise.
     pub noise_seed: u64,
 }
 
-impl RunSettings {
-    /// Settings from a config with the selection rule overridden when `rule` is given.
-    pub fn new(mut config: Config, rule: Option<SelectionRule>, controller: ControllerKind) -> Self {
-        if let Some(rule) = rule {
-            config.selection.rule = rule;
-        }
-        Self { config, controller, plant: PlantKind::Rapier, noise_seed: 0 }
+impl<'a> SimSettings<'a> {
+    /// The rapier plant, noise seed 0.
+    pub fn new(params: SimParams<'a>) -> Self {
+        Self { params, plant: PlantKind::Rapier, noise_seed: 0 }
     }
-}
-
-/// Runs `map` to its end and returns the metrics; `observe` sees every step.
-pub fn run_map(map: &Map, settings: &RunSettings, observe: impl FnMut(&StepRecord)) -> EpisodeResult {
-    let c = &settings.config;
-    match settings.plant {
-        PlantKind::Rapier => {
-            let mut plant = RapierPlant::new(c, map.start, &map.obstacles);
-            run_loop(&mut plant, map, settings, observe)
-        }
-        PlantKind::Kinematic => {
-            let mut plant = KinematicPlant::new(map.start, c.plant_wheel_base(), c.plant.time_step);
-            run_loop(&mut plant, map, settings, observe)
-        }
-    }
-}
-
-/// The closed loop on any plant with the controller of `settings.controller`.
-pub fn run_loop<P: Plant>(
-    plant: &mut P,
-    map: &Map,
-    settings: &RunSettings,
-    observe: impl FnMut(&StepRecord),
-) -> EpisodeResult {
-    let mut controller = settings.controller.build(&settings.config);
-    drive(plant, map, settings, controller.as_mut(), observe)
 }
 
 /// Runs `map` with a controller of the caller's (any [`Controller`]) on the plant of
-/// `settings.plant`, certified and measured like the built-in ones.
-pub fn run_with(
+/// `settings`, certified and measured like the built-in ones; `observe` sees every step.
+/// The controller is reset first.
+pub fn run_with<'a>(
     map: &Map,
-    settings: &RunSettings,
+    settings: impl Into<SimSettings<'a>>,
     controller: &mut dyn Controller,
     observe: impl FnMut(&StepRecord),
 ) -> EpisodeResult {
-    let c = &settings.config;
+    let settings = settings.into();
+    let c = &settings.params;
     controller.reset();
     match settings.plant {
         PlantKind::Rapier => {
-            drive(&mut RapierPlant::new(c, map.start, &map.obstacles), map, settings, controller, observe)
+            run_on(&mut RapierPlant::new(c, map.start, &map.obstacles), map, settings, controller, observe)
         }
         PlantKind::Kinematic => {
             let mut plant = KinematicPlant::new(map.start, c.plant_wheel_base(), c.plant.time_step);
-            drive(&mut plant, map, settings, controller, observe)
+            run_on(&mut plant, map, settings, controller, observe)
         }
     }
 }
 
-/// The closed loop on a lone plant: control, step, certify, until an outcome.
-fn drive<P: Plant>(
+/// The closed loop on a plant of the caller's: control, step, certify, until an outcome
+/// (`settings.plant` is not read).
+pub fn run_on<'a, P: Plant>(
     plant: &mut P,
     map: &Map,
-    settings: &RunSettings,
+    settings: impl Into<SimSettings<'a>>,
     controller: &mut dyn Controller,
     mut observe: impl FnMut(&StepRecord),
 ) -> EpisodeResult {
+    let settings = settings.into();
     let began = Instant::now();
     let start = (plant.pose(), plant.heading_trig());
-    let mut run = ClosedLoop::new(map, &settings.config, settings.noise_seed, controller, plant.time_step(), start);
+    let mut run = ClosedLoop::new(map, settings.params, settings.noise_seed, controller, plant.time_step(), start);
     while let Some(wheels) = run.command() {
         plant.set_clearance(run.clearance());
         plant.step_facing(wheels, run.heading_trig());

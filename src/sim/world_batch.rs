@@ -4,7 +4,7 @@
 //! the next map takes its region, so long and short episodes mix without waiting.
 //!
 //! Each robot has its own controller, certificate and disturbance stream, and every
-//! episode's result equals the lone run of its map ([`super::episode::run_map`]) bit for
+//! episode's result equals the lone run of its map ([`super::episode::run_with`]) bit for
 //! bit, whatever K, the thread count, or which maps share the world (tested on hundreds of
 //! maps, contacts included):
 //! - positions: a region's offset does not change the bits ([`Regions`]);
@@ -19,12 +19,12 @@
 //! Wall-clock fields share each world step (less the time spent setting up new maps, which
 //! goes to each new map) equally among the episodes stepped.
 
-use crate::config::Config;
-use crate::controller::{Controller, ControllerKind};
+use crate::interface::Controller;
 use crate::math::Real;
 use crate::scenario::map::Map;
+use crate::sim::SimParams;
 use crate::sim::closed_loop::ClosedLoop;
-use crate::sim::episode::{EpisodeResult, RunSettings, run_map};
+use crate::sim::episode::{EpisodeResult, SimSettings, run_with};
 #[cfg(doc)]
 use crate::sim::plant::rapier::ContactState;
 use crate::sim::plant::region::Interior;
@@ -55,15 +55,15 @@ struct Slot<'a> {
 /// episodes were run again alone (see the module doc).
 #[must_use = "the count of episodes run again alone"]
 pub fn run_shared<'a>(
-    config: &'a Config,
-    controller: ControllerKind,
+    config: SimParams<'a>,
+    controller: &dyn Fn() -> Box<dyn Controller + Send>,
     regions: Regions,
     capacity: usize,
     mut next: impl FnMut() -> Option<(usize, &'a Map, u64)>,
     mut done: impl FnMut(usize, EpisodeResult),
 ) -> usize {
     let capacity = capacity.clamp(1, regions.capacity());
-    let mut world = empty_world(config);
+    let mut world = empty_world(&config);
     let dt = config.plant.time_step;
     let mut slots: Vec<Option<Slot<'a>>> = (0..capacity).map(|_| None).collect();
     let mut fill = |world: &mut PhysicsWorld,
@@ -73,11 +73,11 @@ pub fn run_shared<'a>(
         // Maps that end before their first step (unreachable, already there) end here.
         while let Some((index, map, noise_seed)) = next() {
             let began = Instant::now();
-            let offset = regions.offset(region, map.start.position(), &map.obstacles, config);
-            let body = RobotBody::insert(world, config, map.start, &map.obstacles, offset);
+            let offset = regions.offset(region, map.start.position(), &map.obstacles, &config);
+            let body = RobotBody::insert(world, &config, map.start, &map.obstacles, offset);
             let start = body.read(world);
             let start = (start.pose, start.heading_trig);
-            let mut run = ClosedLoop::new(map, config, noise_seed, controller.build(config), dt, start);
+            let mut run = ClosedLoop::new(map, config, noise_seed, controller(), dt, start);
             if let Some(wheels) = run.command() {
                 let _ = body.actuate(world, run.heading_trig(), wheels, run.clearance());
                 *slot = Some(Slot {
@@ -162,9 +162,8 @@ pub fn run_shared<'a>(
     }
     let rerun = alone.len();
     for (index, map, noise_seed) in alone {
-        let mut settings = RunSettings::new(config.clone(), None, controller);
-        settings.noise_seed = noise_seed;
-        done(index, run_map(map, &settings, |_| {}));
+        let settings = SimSettings { noise_seed, ..SimSettings::new(config) };
+        done(index, run_with(map, settings, controller().as_mut(), |_| {}));
     }
     rerun
 }

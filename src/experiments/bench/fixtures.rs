@@ -1,15 +1,15 @@
-//! Benchmark and test fixtures: seeded scenes, probe poses, recorded runs, the avoidance
+//! Benchmark scenes and instruments: seeded scenes, probe poses, recorded runs, the avoidance
 //! subject and a bare rapier world. Used by `hybridnav bench`, the criterion benches and the
-//! tests; hidden from the documented API (`#[doc(hidden)]`): these are instruments, not
-//! something to build on.
+//! tests (feature `bench`): instruments for measuring, not something to build on.
 
 use crate::config::Config;
-use crate::controller::{ControllerKind, HybridController};
+use crate::controller::HybridController;
+use crate::harness::ControllerKind;
+use crate::harness::{RunSettings, run_map};
 use crate::math::{Pose, Real, Vec2};
 use crate::paper::limit_cycle::{Direction, LimitCycle};
 use crate::paper::robot::WheelSpeeds;
 use crate::scenario::{Map, Obstacle, Point};
-use crate::sim::episode::{RunSettings, run_map};
 use crate::sim::plant::{Regions, RobotBody, empty_world};
 use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
@@ -121,7 +121,7 @@ impl AvoidanceBench {
                 Pose::new(r * t.cos(), r * t.sin(), t - std::f64::consts::FRAC_PI_2 + 0.2 * (unit(&mut rng) - 0.5))
             })
             .collect();
-        let mut controller = HybridController::new(config, ControllerKind::Hybrid);
+        let mut controller = HybridController::new(config);
         controller.start_avoidance(0, cycle, Vec2::new(radius, 0.0));
         Self { controller, cycle, poses, dt: config.plant.time_step }
     }
@@ -258,7 +258,7 @@ pub fn record_episode(map: &Map, config: &Config) -> RecordedEpisode {
     let plant = crate::sim::RapierPlant::new(config, map.start, &map.obstacles);
     let mut recorder = Recorder { plant, wheels: Vec::new(), velocities: Vec::new(), actuated: Vec::new() };
     let (mut poses, mut heading_trigs) = (Vec::new(), Vec::new());
-    let _ = crate::sim::run_loop(&mut recorder, map, &settings, |r| {
+    let _ = crate::harness::run_loop(&mut recorder, map, &settings, |r| {
         poses.push(r.pose);
         heading_trigs.push(r.heading_trig);
     });
@@ -272,7 +272,7 @@ pub fn replay_scenes() -> Vec<(&'static str, Map)> {
     let room =
         crate::scenario::Map::from_ron_str(include_str!("../../../maps/cluttered-room.ron"), "cluttered-room", 0.035)
             .expect("the shipped map loads");
-    let spec = crate::scenario::ClutterSpec::new(30, crate::scenario::Density::Dense, &Config::default());
+    let spec = Config::default().clutter_spec(30, crate::scenario::Density::Dense);
     let dense = crate::scenario::generate(7, &spec).expect("seed 7 generates");
     vec![("cluttered-room", room), ("dense-30", dense)]
 }

@@ -3,17 +3,18 @@
 //! bare rapier, certificate and hybrid-step figures replay real episodes (see
 //! [`fixtures::record_episode`]) of two scenes, from a fresh plant or certificate each pass.
 
-#[doc(hidden)]
 pub mod fixtures;
 pub mod world_batch;
 
 use crate::config::Config;
-use crate::controller::{ControllerKind, HybridController, ObstacleSet};
+use crate::controller::{HybridController, select};
+use crate::harness::ControllerKind;
+use crate::harness::{RunSettings, run_map};
+use crate::interface::ObstacleSet;
 use crate::math::{Real, Vec2};
 use crate::paper::action_selection::SelectionRule;
 use crate::paper::attraction::AttractionController;
 use crate::sim::certificate::Certificate;
-use crate::sim::episode::{RunSettings, run_map};
 use crate::sim::plant::{Plant, RapierPlant};
 use fixtures::{
     AvoidanceBench, BareWorld, RecordedEpisode, fuzzy_inputs, probe_poses, record_episode, replay_scenes, scene,
@@ -93,7 +94,7 @@ pub fn scene_bench(name: &'static str, episode: &RecordedEpisode, config: &Confi
     let hybrid_step_ns = time_passes(
         9,
         episode.poses.len(),
-        || HybridController::new(config, ControllerKind::Hybrid),
+        || HybridController::new(config),
         |controller| {
             for (&p, &trig) in episode.poses.iter().zip(&episode.heading_trigs) {
                 let _ = black_box(controller.step_with_heading_trig(black_box(p), trig, target, &set, dt));
@@ -179,7 +180,8 @@ pub fn quick_bench(config: &Config) -> QuickBench {
         time_ns(15, 20_000, |i| {
             let p = probes[i & 1023];
             let h = Vec2::new(p.heading.cos(), p.heading.sin());
-            let _ = black_box(set.select(SelectionRule::Proposed, black_box(p.position()), h, target, None));
+            let x = &config.extensions;
+            let _ = black_box(select(&set, x, SelectionRule::Proposed, black_box(p.position()), h, target, None, None));
         })
     };
     let selection_ns_100 = selection(100);

@@ -6,13 +6,13 @@
 
 use super::fixtures::{BareWorld, RecordedEpisode, median, record_episode, replay_shared};
 use crate::config::Config;
-use crate::controller::ControllerKind;
 use crate::experiments::stress::default_world_batch;
+use crate::harness::ControllerKind;
+use crate::harness::run_shared;
+use crate::harness::{RunSettings, run_map};
 use crate::math::Real;
-use crate::scenario::{ClutterSpec, Density, Map, generate};
-use crate::sim::episode::{RunSettings, run_map};
+use crate::scenario::{Density, Map, generate};
 use crate::sim::plant::Regions;
-use crate::sim::world_batch::run_shared;
 use serde::Serialize;
 use std::time::Instant;
 
@@ -51,7 +51,7 @@ pub struct WorldBatchBench {
 
 /// The sparse maps the figures run: the stress generator's, seeds 0..n.
 pub fn sparse_maps(n: usize, config: &Config) -> Vec<Map> {
-    let spec = ClutterSpec::new(20, Density::Sparse, config);
+    let spec = config.clutter_spec(20, Density::Sparse);
     (0..n as u64).filter_map(|seed| generate(seed, &spec).ok()).collect()
 }
 

@@ -8,13 +8,14 @@ pub mod summary;
 pub use shard::Shard;
 pub use summary::{Comparison, Distribution, StressReport, Summary};
 
+use crate::harness::run_shared;
+use crate::harness::{RunSettings, run_map};
 use crate::paper::action_selection::SelectionRule;
 use crate::scenario::clutter::{ClutterSpec, CrowdedError, generate};
 use crate::scenario::map::Map;
 use crate::sim::certificate::Verdict;
-use crate::sim::episode::{EpisodeResult, Outcome, PlantKind, RunSettings, run_map};
+use crate::sim::episode::{EpisodeResult, Outcome, PlantKind};
 use crate::sim::plant::Regions;
-use crate::sim::world_batch::run_shared;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicUsize, Ordering};

@@ -2,9 +2,10 @@
 //! delta debugging over its obstacles).
 
 use super::EpisodeRecord;
+use crate::harness::{RunSettings, run_map};
 use crate::scenario::map::Map;
 use crate::sim::certificate::Verdict;
-use crate::sim::episode::{Outcome, RunSettings, run_map};
+use crate::sim::episode::Outcome;
 use std::path::{Path, PathBuf};
 
 /// How a run failed: its outcome, and whether it collided.

@@ -3,8 +3,8 @@
 //! no network request.
 
 use crate::config::Config;
-use crate::controller::ObstacleSet;
 use crate::experiments::stress::StressReport;
+use crate::interface::ObstacleSet;
 use crate::math::{Real, Vec2};
 use crate::scenario::Map;
 use crate::sim::episode::{EpisodeResult, StepRecord};
@@ -112,16 +112,16 @@ impl ReplayData {
             data.x.push(round(r.pose.x, 5));
             data.y.push(round(r.pose.y, 5));
             data.h.push(round(r.pose.heading, 4));
-            data.mode.push((k.mode == crate::controller::Mode::Avoidance) as u8);
-            data.obs.push(k.obstacle.map_or(-1, |i| i as i64));
-            data.dir.push(match k.direction {
+            data.mode.push((k.diagnostics.mode == crate::paper::hybrid::Mode::Avoidance) as u8);
+            data.obs.push(k.diagnostics.obstacle.map_or(-1, |i| i as i64));
+            data.dir.push(match k.diagnostics.direction {
                 Some(crate::paper::limit_cycle::Direction::Clockwise) => 1,
                 Some(crate::paper::limit_cycle::Direction::CounterClockwise) => -1,
                 None => 0,
             });
             data.clr.push(finite(r.clearance, 6));
-            data.xe.push(k.tracking.and_then(|e| finite(e.x_e, 5)));
-            data.ye.push(k.tracking.and_then(|e| finite(e.y_e, 5)));
+            data.xe.push(k.diagnostics.tracking.and_then(|e| finite(e.x_e, 5)));
+            data.ye.push(k.diagnostics.tracking.and_then(|e| finite(e.y_e, 5)));
             data.vr.push(round(k.wheels.right, 4));
             data.vl.push(round(k.wheels.left, 4));
         }

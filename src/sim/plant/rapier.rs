@@ -3,11 +3,11 @@
 use super::Plant;
 use super::far_pairs;
 use super::region::Regions;
-use crate::config::Config;
 use crate::math::glam_boundary::{from_glam, to_glam};
 use crate::math::{Pose, Real, Vec2};
 use crate::paper::robot::WheelSpeeds;
 use crate::scenario::Obstacle;
+use crate::sim::SimParams;
 use rapier2d_f64::prelude::*;
 
 /// The robot as a rapier dynamic body in a world it may share with other robots, each in its
@@ -35,7 +35,8 @@ pub struct RobotBody {
 }
 
 /// A world without gravity at the configured step and length unit, holding nothing.
-pub fn empty_world(config: &Config) -> PhysicsWorld {
+pub fn empty_world<'c>(config: impl Into<SimParams<'c>>) -> PhysicsWorld {
+    let config: SimParams = config.into();
     let mut world = PhysicsWorld::new();
     world.gravity = Vector::ZERO;
     world.integration_parameters.dt = config.plant.time_step;
@@ -60,13 +61,14 @@ pub fn empty_world(config: &Config) -> PhysicsWorld {
 impl RobotBody {
     /// Inserts the robot at `start` and `obstacles` as fixed balls into `world`, shifted by
     /// `offset` (from [`Regions::offset`]).
-    pub fn insert(
+    pub fn insert<'c>(
         world: &mut PhysicsWorld,
-        config: &Config,
+        config: impl Into<SimParams<'c>>,
         start: Pose,
         obstacles: &[Obstacle],
         offset: Vec2,
     ) -> Self {
+        let config: SimParams = config.into();
         let p = &config.plant;
         // NOTE: one compound collider holds the map's obstacles: the broad phase then keeps
         // two leaves per map instead of one per obstacle, and its per-step refit, which walks
@@ -120,7 +122,8 @@ impl RobotBody {
 
     /// A world of its own holding the robot and `obstacles`, in region 0 of the frame's
     /// regions for this map alone.
-    pub fn alone(config: &Config, start: Pose, obstacles: &[Obstacle]) -> (PhysicsWorld, Self) {
+    pub fn alone<'c>(config: impl Into<SimParams<'c>>, start: Pose, obstacles: &[Obstacle]) -> (PhysicsWorld, Self) {
+        let config: SimParams = config.into();
         let mut world = empty_world(config);
         let regions = Regions::for_maps([(start.position(), obstacles)], config);
         let offset = regions.offset(0, start.position(), obstacles, config);
@@ -321,7 +324,8 @@ pub struct RapierPlant {
 
 impl RapierPlant {
     /// A world without gravity holding the robot at `start` and `obstacles` as fixed balls.
-    pub fn new(config: &Config, start: Pose, obstacles: &[Obstacle]) -> Self {
+    pub fn new<'c>(config: impl Into<SimParams<'c>>, start: Pose, obstacles: &[Obstacle]) -> Self {
+        let config: SimParams = config.into();
         let (world, body) = RobotBody::alone(config, start, obstacles);
         let BodyReading { pose, heading_trig, .. } = body.read(&world);
         Self { world, body, pose, heading_trig, actuated: false, clearance: Real::NEG_INFINITY }

@@ -14,9 +14,9 @@
 //! that speed) is handed back to run alone ([`crate::sim::world_batch`]). A map bigger than
 //! the frame allows gets the whole frame, alone.
 
-use crate::config::Config;
 use crate::math::{Real, Vec2};
 use crate::scenario::Obstacle;
+use crate::sim::SimParams;
 
 /// The low corner of the shared frame on both axes \[m\]: 2¹².
 pub const FRAME_MIN: Real = 4096.0;
@@ -30,7 +30,8 @@ pub struct Regions {
 
 /// The square a map needs: its obstacles' bounding box with the start's reach, as
 /// (centre, side) in map coordinates.
-fn footprint(start: Vec2, obstacles: &[Obstacle], config: &Config) -> (Vec2, Real) {
+fn footprint<'c>(start: Vec2, obstacles: &[Obstacle], config: impl Into<SimParams<'c>>) -> (Vec2, Real) {
+    let config: SimParams = config.into();
     let reach = 2.0 * config.robot.wheel_speed_max * config.episode.time_limit + 1.0;
     let (mut lo, mut hi) = (start - Vec2::repeat(reach), start + Vec2::repeat(reach));
     for o in obstacles {
@@ -43,7 +44,11 @@ fn footprint(start: Vec2, obstacles: &[Obstacle], config: &Config) -> (Vec2, Rea
 impl Regions {
     /// Regions big enough for every map of `maps` (start and obstacles), as many as fit the
     /// frame; one region (the whole frame) when a map is bigger than the frame allows.
-    pub fn for_maps<'a>(maps: impl IntoIterator<Item = (Vec2, &'a [Obstacle])>, config: &Config) -> Self {
+    pub fn for_maps<'a, 'c>(
+        maps: impl IntoIterator<Item = (Vec2, &'a [Obstacle])>,
+        config: impl Into<SimParams<'c>>,
+    ) -> Self {
+        let config: SimParams = config.into();
         // NOTE: 2 m more than the footprint: offsets are rounded to whole metres, so a map
         // keeps at least half a metre from its region's edge.
         let need = maps.into_iter().map(|(s, o)| footprint(s, o, config).1).fold(1.0, Real::max) + 2.0;
@@ -58,7 +63,14 @@ impl Regions {
 
     /// The offset (world = map + offset, whole metres) that centres a map in region `slot`
     /// (< [`Regions::capacity`]).
-    pub fn offset(&self, slot: usize, start: Vec2, obstacles: &[Obstacle], config: &Config) -> Vec2 {
+    pub fn offset<'c>(
+        &self,
+        slot: usize,
+        start: Vec2,
+        obstacles: &[Obstacle],
+        config: impl Into<SimParams<'c>>,
+    ) -> Vec2 {
+        let config: SimParams = config.into();
         let (centre, _) = footprint(start, obstacles, config);
         (self.corner(slot) + Vec2::repeat(0.5 * self.side) - centre).map(Real::round)
     }

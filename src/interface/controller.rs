@@ -10,9 +10,7 @@ use crate::math::{Pose, Real, Vec2};
 /// # Example
 /// A controller of its own, in a few lines: drive straight at the target, slowing near it.
 /// ```
-/// use hybridnav::controller::{ControlOutput, Controller, Mode, ObstacleSet};
-/// use hybridnav::math::{Pose, Real, Vec2, wrap_angle};
-/// use hybridnav::paper::robot::WheelSpeeds;
+/// use hybridnav::prelude::*;
 ///
 /// struct Beeline;
 ///
@@ -21,19 +19,17 @@ use crate::math::{Pose, Real, Vec2};
 ///         let to = target - pose.position();
 ///         let bearing = wrap_angle(to.y.atan2(to.x) - pose.heading);
 ///         let v = (0.5 * to.norm()).min(0.2) * bearing.cos().max(0.0);
-///         let wheels = WheelSpeeds::from_unicycle(v, 4.0 * bearing, 0.053).saturate(0.3);
-///         ControlOutput { wheels, mode: Mode::Attraction, obstacle: None, direction: None, tracking: None, surfaces: None }
+///         ControlOutput::new(WheelSpeeds::from_unicycle(v, 4.0 * bearing, 0.053).saturate(0.3))
 ///     }
 ///     fn reset(&mut self) {}
 /// }
 ///
 /// // Run it on the rapier plant and certify it, like the built-in controllers.
-/// let map: hybridnav::Map = hybridnav::Map::from_ron_str(
+/// let map = Map::from_ron_str(
 ///     "(start: (x: 0.0, y: 0.0, heading: 0.0), target: (x: 0.3, y: 0.1), obstacles: [])", "inline", 0.035,
 /// ).unwrap();
-/// let settings = hybridnav::sim::RunSettings::new(hybridnav::Config::default(), None, hybridnav::ControllerKind::Hybrid);
-/// let result = hybridnav::sim::episode::run_with(&map, &settings, &mut Beeline, |_| {});
-/// assert_eq!(result.outcome, hybridnav::sim::Outcome::Reached);
+/// let result = hybridnav::sim::run_with(&map, &Config::default(), &mut Beeline, |_| {});
+/// assert_eq!(result.outcome, Outcome::Reached);
 /// ```
 pub trait Controller {
     /// One control step: robot at `pose`, bound for `target`, among `obstacles`; `dt` is the
@@ -41,7 +37,7 @@ pub trait Controller {
     fn step(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) -> ControlOutput;
 
     /// [`Controller::step`] with the heading's (sin, cos) at hand: the plant's own
-    /// ([`crate::sim::Plant::heading_trig`]), which the episode loop shares with the wheel model.
+    /// (a plant's `heading_trig`), which the episode loop shares with the wheel model.
     fn step_facing(
         &mut self,
         pose: Pose,

@@ -1,26 +1,74 @@
-//! The obstacles of one map, ready for action selection: convergence radii, clusters of
-//! overlapping convergence circles, a uniform grid, and the optional CBF speed limit.
+//! The obstacles of one map as the controllers see them: an index holding the convergence
+//! radii Rc, the clusters of overlapping convergence circles and a uniform grid, with the
+//! paper's action-selection query (§3.2) over it. It holds no controller's switches: what a
+//! controller adds on top (urgency, keeping the active obstacle, the CBF filter) lives with
+//! that controller.
 
 use super::SpatialGrid;
 use super::clusters::overlap_components;
-use crate::config::Config;
-use crate::extensions::{SafetyFilter, Urgency, urgent_depth};
 use crate::math::{Real, Vec2, l1_norm};
 use crate::paper::action_selection::{Annoyance, SelectionRule, annoyance, nearest_annoying};
 use crate::scenario::{Map, Obstacle};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// What an obstacle index is built from: the robot's body, the safety margin δ, the
+/// `standard` rule's ξ and the sensing range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IndexParams {
+    /// Robot body radius Rr \[m\].
+    pub body_radius: Real,
+    /// Safety margin δ of Rc = Rr + Ro + δ, eq. (7) \[m\].
+    pub safety_margin: Real,
+    /// ξ, the `standard` rule's detection margin \[m\] (0 when off).
+    pub detection_margin: Real,
+    /// Largest gap between the body and an obstacle that the robot senses \[m\]; `None`
+    /// senses every obstacle.
+    pub sensing_range: Option<Real>,
+}
+
+/// How an index is set up: its [`IndexParams`] and the convergence radius of each obstacle.
+/// The configuration implements it (where Rc may shrink round a target inside it, an
+/// extension); [`IndexParams`] itself gives the paper's Rc = Rr + Ro + δ.
+pub trait IndexSetup {
+    /// The index's parameters.
+    fn index_params(&self) -> IndexParams;
+
+    /// Rc of `disc` for a run bound for `target` (`None`: no target known).
+    fn convergence_radius(&self, disc: &Obstacle, target: Option<Vec2>) -> Real {
+        let p = self.index_params();
+        let _ = target;
+        disc.convergence_radius(p.body_radius, p.safety_margin)
+    }
+}
+
+impl IndexSetup for IndexParams {
+    fn index_params(&self) -> IndexParams {
+        *self
+    }
+}
+
+/// Source of [`ObstacleSet::id`]: every set built gets a new one.
+static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 
 /// See the module doc. Queries allocate nothing; above `SCAN_LIMIT` obstacles they cost
 /// what the robot's neighbourhood holds, not what the map holds.
+///
+/// # Example
+/// ```
+/// use hybridnav::prelude::*;
+/// let obstacles = [Obstacle { x: 0.3, y: 0.0, radius: 0.02 }];
+/// let set = ObstacleSet::new(&obstacles, &Config::default());
+/// // Rc = Rr + Ro + δ = 0.035 + 0.02 + 0.01 (SPEC §3).
+/// assert!((set.convergence_radius(0) - 0.065).abs() < 1e-12);
+/// ```
 #[derive(Debug, Clone)]
 pub struct ObstacleSet {
+    id: u64,
     obstacles: Vec<Obstacle>,
     convergence_radii: Vec<Real>,
     clusters: Vec<u32>,
     detection_margin: Real,
-    keep_active: bool,
-    urgency: Option<Urgency>,
     grid: SpatialGrid,
-    safety: Option<SafetyFilter>,
     /// Body radius plus the sensing range (∞ when unlimited).
     sensed_gap: Real,
     /// The largest |x| + |y| + Rc of an obstacle: the scale of its rounding allowances.
@@ -28,46 +76,49 @@ pub struct ObstacleSet {
 }
 
 impl ObstacleSet {
-    /// The set the controller uses for `map` under `config`: Rc = Rr + Ro + δ (shrunk where the
-    /// target lies inside when `rc_shrink` is on), the clusters, the grid, the selection
-    /// extensions' switches, and the CBF speed limit when `safety_filter` is on.
-    pub fn for_map(map: &Map, config: &Config) -> Self {
-        let rr = config.robot.body_radius;
-        let x = &config.extensions;
-        let delta = config.selection.safety_margin;
-        let target = map.target.to_vec();
-        let convergence_radii: Vec<Real> =
-            map.obstacles.iter().map(|o| x.rc_shrink.convergence_radius(o, rr, delta, target)).collect();
-        let detection_margin = x.detection_margin.value();
+    /// The index of `obstacles` with no target known: Rc = Rr + Ro + δ under [`IndexParams`];
+    /// a configuration whose Rc depends on the target (`rc_shrink`) needs
+    /// [`ObstacleSet::for_target`] for it.
+    pub fn new(obstacles: &[Obstacle], setup: &impl IndexSetup) -> Self {
+        Self::build(obstacles, setup, None)
+    }
+
+    /// The index of `obstacles` for a run bound for `target`.
+    pub fn for_target(obstacles: &[Obstacle], target: Vec2, setup: &impl IndexSetup) -> Self {
+        Self::build(obstacles, setup, Some(target))
+    }
+
+    /// The index of `map`'s obstacles, bound for its target.
+    pub fn for_map(map: &Map, setup: &impl IndexSetup) -> Self {
+        Self::for_target(&map.obstacles, map.target.to_vec(), setup)
+    }
+
+    fn build(obstacles: &[Obstacle], setup: &impl IndexSetup, target: Option<Vec2>) -> Self {
+        let params = setup.index_params();
+        let convergence_radii: Vec<Real> = obstacles.iter().map(|o| setup.convergence_radius(o, target)).collect();
+        let detection_margin = params.detection_margin;
         // 2·(Rc + ξ): the walk along (l) samples every cell side, so an obstacle D ≤ Rc from
         // (l) lies within Rc + cell/2 ≤ cell of a sample.
         let reaches: Vec<Real> = convergence_radii.iter().map(|rc| 2.0 * (rc + detection_margin)).collect();
-        let centres: Vec<Vec2> = map.obstacles.iter().map(Obstacle::centre).collect();
-        let safety = x.safety_filter.enabled.then(|| {
-            let f = &x.safety_filter;
-            let (wheel_base, top_speed) = (config.robot.wheel_base, config.robot.wheel_speed_max);
-            let lag = f.lag(config.disturbance.actuator_lag);
-            SafetyFilter::new(&map.obstacles, rr, (f.floor, f.rate, lag), wheel_base, top_speed)
-        });
+        let centres: Vec<Vec2> = obstacles.iter().map(Obstacle::centre).collect();
         let extent =
-            map.obstacles.iter().zip(&convergence_radii).map(|(o, rc)| l1_norm(o.centre()) + rc).fold(0.0, Real::max);
+            obstacles.iter().zip(&convergence_radii).map(|(o, rc)| l1_norm(o.centre()) + rc).fold(0.0, Real::max);
         Self {
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
             extent,
             grid: SpatialGrid::new(&centres, &reaches),
             clusters: overlap_components(&centres, &convergence_radii),
-            obstacles: map.obstacles.clone(),
+            obstacles: obstacles.to_vec(),
             convergence_radii,
             detection_margin,
-            keep_active: x.keep_active.enabled,
-            urgency: x.urgency.enabled.then(|| x.urgency.clone()),
-            safety,
-            sensed_gap: config.sensing.range.map_or(Real::INFINITY, |range| rr + range),
+            sensed_gap: params.sensing_range.map_or(Real::INFINITY, |range| params.body_radius + range),
         }
     }
 
-    /// The CBF speed limit, when enabled.
-    pub fn safety_filter(&self) -> Option<&SafetyFilter> {
-        self.safety.as_ref()
+    /// A number no other set built in this process has (a clone keeps it): what a controller
+    /// that prepares per-map state compares to know the set changed.
+    pub fn id(&self) -> u64 {
+        self.id
     }
 
     /// The largest |x| + |y| + Rc of an obstacle (for rounding allowances).
@@ -127,125 +178,8 @@ impl ObstacleSet {
         annoyance(rule, robot, target, centre, self.convergence_radii[index], self.detection_margin).is_some()
     }
 
-    /// Action selection (§3.2) for the robot at `robot`, facing `heading` (unit vector),
-    /// bound for `target`, currently avoiding `active`.
-    ///
-    /// # Behavior
-    /// - Paper (both extensions below off): the annoying obstacle (by `rule`) whose projection
-    ///   on (l) is nearest the robot, re-chosen every step; `None` when none is annoying.
-    /// - `keep_active`: the active obstacle is kept while it is annoying (with `urgency`, also
-    ///   while it is urgent), unless another obstacle is urgent and `hysteresis` deeper.
-    /// - `urgency`: otherwise the deepest urgent obstacle (the robot inside its circle and
-    ///   moving towards it) comes before the rule's choice.
-    pub fn select(
-        &self,
-        rule: SelectionRule,
-        robot: Vec2,
-        heading: Vec2,
-        target: Vec2,
-        active: Option<usize>,
-    ) -> Option<Annoyance> {
-        self.select_within(rule, robot, heading, target, active, None)
-    }
-
-    /// [`ObstacleSet::select`] when no obstacle but `candidates` (increasing indices) can be
-    /// annoying or urgent ([`super::SelectionWatch`]): the same answer, testing only them.
-    pub fn select_among(
-        &self,
-        rule: SelectionRule,
-        robot: Vec2,
-        heading: Vec2,
-        target: Vec2,
-        active: Option<usize>,
-        candidates: &[u32],
-    ) -> Option<Annoyance> {
-        self.select_within(rule, robot, heading, target, active, Some(candidates))
-    }
-
-    fn select_within(
-        &self,
-        rule: SelectionRule,
-        robot: Vec2,
-        heading: Vec2,
-        target: Vec2,
-        active: Option<usize>,
-        among: Option<&[u32]>,
-    ) -> Option<Annoyance> {
-        let urgent = self.urgency.as_ref().and_then(|_| match among {
-            None => self.deepest_urgent(robot, heading),
-            Some(candidates) => self.deepest_urgent_among(robot, heading, candidates.iter().map(|&i| i as usize)),
-        });
-        if self.keep_active
-            && let Some(a) = active
-        {
-            let centre = self.obstacles[a].centre();
-            let rc = self.convergence_radii[a];
-            let active_urgent = self.urgency.is_some() && urgent_depth(robot, heading, centre, rc).is_some();
-            if self.is_annoying(rule, robot, target, a) || active_urgent {
-                let depth = crate::extensions::depth(robot, centre, rc).min(0.0);
-                let hysteresis = self.urgency.as_ref().map_or(0.0, |u| u.hysteresis);
-                return Some(match urgent {
-                    Some((u, d)) if u != a && d < depth - hysteresis => self.annoyance_of(u, robot),
-                    _ => self.annoyance_of(a, robot),
-                });
-            }
-        }
-        urgent.map(|(u, _)| self.annoyance_of(u, robot)).or_else(|| match among {
-            None => self.select_by_rule(rule, robot, target),
-            Some(candidates) => {
-                self.nearest_annoying_among(rule, robot, target, candidates.iter().map(|&i| i as usize))
-            }
-        })
-    }
-
-    fn annoyance_of(&self, index: usize, robot: Vec2) -> Annoyance {
-        Annoyance { index, along: 0.0, distance: (self.obstacles[index].centre() - robot).norm() }
-    }
-
-    /// The obstacle whose convergence circle the robot is deepest inside while moving towards
-    /// its centre, with that depth (ties: the lower index); by a scan for up to
-    /// `URGENCY_SCAN_LIMIT` obstacles, through the grid for more. Both give the same obstacle.
-    pub fn deepest_urgent(&self, robot: Vec2, heading: Vec2) -> Option<(usize, Real)> {
-        if self.obstacles.len() > URGENCY_SCAN_LIMIT {
-            self.deepest_urgent_by_grid(robot, heading)
-        } else {
-            self.deepest_urgent_by_scan(robot, heading)
-        }
-    }
-
-    /// [`ObstacleSet::deepest_urgent`] through the grid.
-    pub fn deepest_urgent_by_grid(&self, robot: Vec2, heading: Vec2) -> Option<(usize, Real)> {
-        let mut best: Option<(usize, Real)> = None;
-        self.grid.for_each_near(robot, |i| self.consider_urgent(robot, heading, i, &mut best));
-        best
-    }
-
-    /// [`ObstacleSet::deepest_urgent`] by testing every obstacle, in index order; those
-    /// behind the robot or clearly outside their circle cost no square root.
-    pub fn deepest_urgent_by_scan(&self, robot: Vec2, heading: Vec2) -> Option<(usize, Real)> {
-        let inside_ahead = |&i: &usize| {
-            let rel = self.obstacles[i].centre() - robot;
-            let rc = self.convergence_radii[i];
-            // A relative slack far above rounding: a skipped obstacle is outside its circle.
-            rel.dot(&heading) > 0.0 && rel.norm_squared() < rc * rc * (1.0 + 1e-9)
-        };
-        self.deepest_urgent_among(robot, heading, (0..self.obstacles.len()).filter(inside_ahead))
-    }
-
-    /// [`ObstacleSet::deepest_urgent`] among `candidates`.
-    fn deepest_urgent_among(
-        &self,
-        robot: Vec2,
-        heading: Vec2,
-        candidates: impl Iterator<Item = usize>,
-    ) -> Option<(usize, Real)> {
-        let mut best = None;
-        candidates.for_each(|i| self.consider_urgent(robot, heading, i, &mut best));
-        best
-    }
-
     /// The rule's choice among `candidates`, sensed ones only (ties: the lower index).
-    fn nearest_annoying_among(
+    pub fn nearest_annoying_among(
         &self,
         rule: SelectionRule,
         robot: Vec2,
@@ -255,16 +189,6 @@ impl ObstacleSet {
         let mut best = None;
         candidates.for_each(|i| self.consider(rule, robot, target, i, &mut best));
         best
-    }
-
-    #[inline]
-    fn consider_urgent(&self, robot: Vec2, heading: Vec2, i: usize, best: &mut Option<(usize, Real)>) {
-        if self.senses(robot, i)
-            && let Some(depth) = urgent_depth(robot, heading, self.obstacles[i].centre(), self.convergence_radii[i])
-            && best.is_none_or(|(b, d)| depth < d || (depth == d && i < b))
-        {
-            *best = Some((i, depth));
-        }
     }
 
     fn consider(&self, rule: SelectionRule, robot: Vec2, target: Vec2, i: usize, best: &mut Option<Annoyance>) {
@@ -320,12 +244,12 @@ impl ObstacleSet {
 
     /// The paper's choice by its literal scan over every obstacle
     /// ([`nearest_annoying`]): the reference for the grid walk.
-    pub fn select_by_scan(&self, rule: SelectionRule, robot: Vec2, target: Vec2) -> Option<Annoyance> {
+    pub(crate) fn select_by_scan(&self, rule: SelectionRule, robot: Vec2, target: Vec2) -> Option<Annoyance> {
         let discs = self.obstacles.iter().zip(&self.convergence_radii).map(|(o, &rc)| (o.centre(), rc));
         nearest_annoying(rule, robot, target, discs, self.detection_margin)
     }
 
-    /// The paper's choice (what [`ObstacleSet::select`] falls back to): by the scan for up to
+    /// The paper's choice (what a controller's selection falls back to): by the scan for up to
     /// `SCAN_LIMIT` (128) obstacles, through the grid for more. Both give the same obstacle.
     /// With a sensing range, among the sensed obstacles only (the grid's order of visits
     /// breaks no tie: equal projections go to the lower index).
@@ -340,7 +264,7 @@ impl ObstacleSet {
     }
 
     /// The paper's choice through the grid.
-    pub fn select_by_grid(&self, rule: SelectionRule, robot: Vec2, target: Vec2) -> Option<Annoyance> {
+    pub(crate) fn select_by_grid(&self, rule: SelectionRule, robot: Vec2, target: Vec2) -> Option<Annoyance> {
         match rule {
             SelectionRule::Proposed => self.nearest_on_segment(robot, target),
             SelectionRule::Standard => self.nearest_around_robot(robot, target),
@@ -352,11 +276,6 @@ impl ObstacleSet {
 /// (about 250 ns) is more than a scan of 100 obstacles (measured: 54 against 288 ns at 20
 /// obstacles, 330 against 607 ns at 100; the two meet near 200).
 pub const SCAN_LIMIT: usize = 128;
-
-/// Up to this many obstacles, the urgency test scans them all: the grid's nine cells cost
-/// about 40 ns (measured at random poses: 10 / 20 / 30 / 60 obstacles, scan 10 / 21 / 42 /
-/// 94 ns against the grid's 32 / 38 / 41 / 41).
-pub const URGENCY_SCAN_LIMIT: usize = 24;
 
 /// The parameter range [t0, t1] ⊂ [0, 1] of the segment `start + t·seg` inside the box
 /// (lo, hi), or `None` when it misses the box (Liang–Barsky).
