@@ -11,7 +11,7 @@ use hybridnav::experiments::stress::default_world_batch;
 use hybridnav::harness::ControllerKind;
 use hybridnav::harness::{RunSettings, run_map};
 use hybridnav::scenario::Map;
-use hybridnav::scenario::clutter::{Density, generate};
+use hybridnav::scenario::{Density, generate};
 use std::hint::black_box;
 
 fn episodes(c: &mut Criterion) {

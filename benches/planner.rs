@@ -9,7 +9,7 @@ use hybridnav::harness::ControllerKind;
 use hybridnav::harness::{RunSettings, run_map};
 use hybridnav::interface::ObstacleSet;
 use hybridnav::scenario::Map;
-use hybridnav::scenario::clutter::{Density, generate};
+use hybridnav::scenario::{Density, generate};
 use std::hint::black_box;
 
 fn discs(map: &Map, config: &Config) -> Vec<Disc> {

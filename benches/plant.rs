@@ -7,7 +7,7 @@
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use hybridnav::config::Config;
 use hybridnav::experiments::bench::fixtures::{BareWorld, record_episode, replay_scenes};
-use hybridnav::sim::certificate::Certificate;
+use hybridnav::sim::Certificate;
 use hybridnav::sim::plant::{Plant, RapierPlant};
 use std::hint::black_box;
 

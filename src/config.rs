@@ -18,7 +18,8 @@ use crate::paper::limit_cycle::LimitCycleParams;
 use crate::paper::robot::RobotParams;
 use crate::paper::sliding_mode::SlidingModeParams;
 use crate::scenario::{ClutterSpec, Density, Obstacle};
-use crate::sim::{DisturbanceParams, EpisodeParams, PlantParams, SimParams, SimSettings};
+use crate::sim::plant::PlantParams;
+use crate::sim::{DisturbanceParams, EpisodeParams, SimParams, SimSettings};
 use serde::{Deserialize, Serialize};
 
 /// The whole configuration: robot, the paper's blocks, our extensions, plant and episode.

@@ -115,7 +115,7 @@ pub enum LoadError {
 }
 
 /// The largest map or config file read \[bytes\]: 64 MiB holds the most obstacles a map may
-/// have ([`crate::scenario::map::MAX_OBSTACLES`]) at about 60 bytes each.
+/// have ([`crate::scenario::MAX_OBSTACLES`]) at about 60 bytes each.
 pub const MAX_FILE_BYTES: u64 = 64 << 20;
 
 /// Reads a file as UTF-8 text; binary content is a [`LoadError::Syntax`] at the first bad byte.

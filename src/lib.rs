@@ -68,7 +68,7 @@
 //! | [`harness`] | the controller registry and one run under a whole configuration |
 //! | `experiments` | stress batches, sweeps, the ablation ladder, timing (feature `experiments`) |
 //! | `output` | JSON and text reports, CSV traces, SVG plots, HTML, GIF (feature `experiments`) |
-//! | [`reference`] | literal twins of the fast paths, for tests |
+//! | [`reference`](mod@reference) | literal twins of the fast paths, for tests |
 //!
 //! ## Features
 //!

@@ -5,7 +5,7 @@ use hybridnav::config::Config;
 use hybridnav::controller::HybridController;
 use hybridnav::experiments::bench::fixtures::{recorded_poses, scene};
 use hybridnav::interface::ObstacleSet;
-use hybridnav::sim::certificate::Certificate;
+use hybridnav::sim::Certificate;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 

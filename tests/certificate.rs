@@ -5,8 +5,8 @@ use hybridnav::math::Vec2;
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::scenario::Map;
 use hybridnav::scenario::Obstacle;
-use hybridnav::sim::certificate::{Certificate, Verdict};
-use hybridnav::sim::episode::PlantKind;
+use hybridnav::sim::PlantKind;
+use hybridnav::sim::{Certificate, Verdict};
 
 /// Brute force: 64 samples per step of the recorded straight motion, every obstacle.
 fn brute_force_min(map: &Map, path: &[Vec2], rr: f64) -> f64 {

@@ -1,5 +1,5 @@
 use hybridnav::config::Config;
-use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
+use hybridnav::scenario::{ClutterSpec, Density, generate};
 use proptest::prelude::*;
 
 fn spec(n: usize, density: Density) -> ClutterSpec {

@@ -6,7 +6,7 @@ use hybridnav::harness::ControllerKind;
 use hybridnav::harness::{RunSettings, run_map};
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::scenario::Map;
-use hybridnav::sim::episode::{EpisodeResult, PlantKind, StepRecord};
+use hybridnav::sim::{EpisodeResult, PlantKind, StepRecord};
 use std::path::{Path, PathBuf};
 
 /// Path of a shipped map.

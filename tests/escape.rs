@@ -9,8 +9,8 @@ use hybridnav::harness::{RunSettings, run_map};
 use hybridnav::interface::ObstacleSet;
 use hybridnav::math::{Pose, Vec2};
 use hybridnav::scenario::{Map, Obstacle, Point};
+use hybridnav::sim::Outcome;
 use hybridnav::sim::Verdict;
-use hybridnav::sim::episode::Outcome;
 use hybridnav::sim::plant::{Plant, RapierPlant};
 
 fn without_escape() -> Config {
@@ -19,7 +19,7 @@ fn without_escape() -> Config {
     config
 }
 
-fn run(map: &Map, config: &Config) -> hybridnav::sim::episode::EpisodeResult {
+fn run(map: &Map, config: &Config) -> hybridnav::sim::EpisodeResult {
     run_map(map, &RunSettings::new(config.clone(), None, ControllerKind::Hybrid), |_| {})
 }
 
@@ -266,7 +266,7 @@ fn behind_an_actuator_lag_the_escape_frees_the_robot_without_contact() {
     let mut config = Config::default();
     config.disturbance.actuator_lag = 0.4;
     let spec = config.clutter_spec(20, hybridnav::scenario::Density::Sparse);
-    let scene = hybridnav::scenario::clutter::generate(14338245340375353804, &spec).expect("generates");
+    let scene = hybridnav::scenario::generate(14338245340375353804, &spec).expect("generates");
     let with = run(&scene, &config);
     assert_eq!(with.outcome, Outcome::Reached, "{with:?}");
     assert_ne!(with.verdict(), Verdict::Collision);
@@ -283,7 +283,7 @@ fn the_virtual_target_waits_for_a_robot_held_back() {
     let spec = config.clutter_spec(30, hybridnav::scenario::Density::Dense);
     // One of the three dense maps (seed 0's 1000) that fail without the wait and reach with
     // it; chaotic runs move between builds, so such a map is found again by running both.
-    let scene = hybridnav::scenario::clutter::generate(11268278098134814916, &spec).expect("generates");
+    let scene = hybridnav::scenario::generate(11268278098134814916, &spec).expect("generates");
     let waiting = run(&scene, &config);
     assert_eq!(waiting.outcome, Outcome::Reached, "{waiting:?}");
     config.extensions.boundary_escape.max_lead = 1e9;

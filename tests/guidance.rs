@@ -4,11 +4,11 @@ use hybridnav::guidance::{Disc, GuidanceMode, Piece, PlannedPath, TangentGraph, 
 use hybridnav::harness::ControllerKind;
 use hybridnav::harness::{RunSettings, run_map};
 use hybridnav::math::{Pose, Real, Vec2};
-use hybridnav::scenario::clutter::{Density, generate};
-use hybridnav::scenario::map::Point;
+use hybridnav::scenario::Point;
+use hybridnav::scenario::{Density, generate};
 use hybridnav::scenario::{Map, Obstacle};
-use hybridnav::sim::certificate::Verdict;
-use hybridnav::sim::episode::Outcome;
+use hybridnav::sim::Outcome;
+use hybridnav::sim::Verdict;
 use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
 use std::collections::BinaryHeap;

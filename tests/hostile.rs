@@ -293,7 +293,7 @@ fn a_batch_without_obstacles_merges_its_own_report() {
 /// A plant that jumps from the start to the target in one step, through an obstacle.
 struct Teleport(hybridnav::math::Pose, hybridnav::math::Pose);
 
-impl hybridnav::sim::Plant for Teleport {
+impl hybridnav::sim::plant::Plant for Teleport {
     fn pose(&self) -> hybridnav::math::Pose {
         self.0
     }

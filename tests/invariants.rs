@@ -10,7 +10,7 @@ use hybridnav::math::Pose;
 use hybridnav::paper::robot::WheelSpeeds;
 use hybridnav::reference;
 use hybridnav::scenario::Obstacle;
-use hybridnav::scenario::map::{Map, Point};
+use hybridnav::scenario::{Map, Point};
 use hybridnav::sim::plant::{Plant, RapierPlant};
 use proptest::prelude::*;
 
@@ -159,7 +159,7 @@ proptest! {
     #[test]
     fn tracked_clearance_equals_a_fresh_query(seed in 0u64..1000, n in prop_oneof![Just(10usize), Just(30), Just(100)]) {
         use hybridnav::math::Vec2;
-        use hybridnav::sim::certificate::Certificate;
+        use hybridnav::sim::Certificate;
         let rr = Config::default().robot.body_radius;
         let map = hybridnav::experiments::bench::fixtures::scene(n, seed);
         let mut p = map.start.position();
@@ -187,7 +187,7 @@ proptest! {
 }
 
 /// A result without its wall-clock fields.
-fn deterministic(mut r: hybridnav::sim::episode::EpisodeResult) -> hybridnav::sim::episode::EpisodeResult {
+fn deterministic(mut r: hybridnav::sim::EpisodeResult) -> hybridnav::sim::EpisodeResult {
     r.controller_step_ns = 0.0;
     r.planning_ms = 0.0;
     r.wall_ms = 0.0;
@@ -202,8 +202,8 @@ fn the_selection_watch_changes_no_result() {
     use hybridnav::guidance::GuidanceMode;
     use hybridnav::harness::RunSettings;
     use hybridnav::paper::action_selection::SelectionRule;
-    use hybridnav::scenario::clutter::{Density, generate};
-    use hybridnav::sim::episode::run_with;
+    use hybridnav::scenario::{Density, generate};
+    use hybridnav::sim::run_with;
     let default = Config::default();
     let mut standard = default.clone();
     standard.selection.rule = SelectionRule::Standard;

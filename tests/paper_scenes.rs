@@ -1,8 +1,8 @@
 use crate::common::{load, presets, run, run_with};
 use hybridnav::harness::ControllerKind;
 use hybridnav::paper::action_selection::SelectionRule;
-use hybridnav::sim::certificate::Verdict;
-use hybridnav::sim::episode::{EpisodeResult, Outcome, PlantKind, StepRecord};
+use hybridnav::sim::Verdict;
+use hybridnav::sim::{EpisodeResult, Outcome, PlantKind, StepRecord};
 
 /// ∫κ² ds of the driven path [1/m]: the bending energy, κ from the heading change over each
 /// step's arc length. Smaller is smoother.
@@ -59,7 +59,7 @@ fn figures_13_14_hybridnav_both_rules_reach_and_proposed_is_shorter_and_smoother
 /// the paper shows. The literal `standard` rule (Dro ≤ Rc, no detection margin, no alignment
 /// gate) hands over to the limit cycle when the robot is δ = 1 cm from the obstacle, heading at
 /// it at 0.2 m/s, and touches it: at Khepera scale the paper's comparison does not hold as
-/// published (README, "The paper preset").
+/// published (docs/paper.md).
 #[test]
 fn figures_13_14_paper_proposed_reaches_and_the_literal_standard_rule_touches() {
     let map = load("paper-fig13.ron");

@@ -5,9 +5,9 @@ use hybridnav::math::Pose;
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::paper::robot::WheelSpeeds;
 use hybridnav::scenario::Obstacle;
-use hybridnav::sim::certificate::{Certificate, Verdict};
-use hybridnav::sim::episode::{Outcome, PlantKind};
 use hybridnav::sim::plant::{Plant, RapierPlant, RobotBody};
+use hybridnav::sim::{Certificate, Verdict};
+use hybridnav::sim::{Outcome, PlantKind};
 
 /// A robot commanded straight into an obstacle at the hardware wheel limit is stopped by
 /// rapier's contact: it never passes through, and the contact is reported.

@@ -8,9 +8,9 @@ use hybridnav::harness::ControllerKind;
 use hybridnav::harness::{RunSettings, run_map};
 use hybridnav::math::Pose;
 use hybridnav::paper::robot::WheelSpeeds;
+use hybridnav::sim::Disturbance;
 use hybridnav::sim::DisturbanceParams;
-use hybridnav::sim::disturbance::Disturbance;
-use hybridnav::sim::episode::Outcome;
+use hybridnav::sim::Outcome;
 use hybridnav::sim::plant::{Plant, RapierPlant};
 use std::process::Command;
 

@@ -245,7 +245,7 @@ fn controllers_are_compared_on_the_same_maps() {
     let out = hybridnav(&["stress", "--maps", "6", "--seed", "4", "--controllers", "hybrid,fuzzy", "--json"], &[]);
     let r = report(&out);
     let c = r.controllers.as_ref().expect("a controller comparison");
-    let names: Vec<&str> = c.summaries.iter().map(|(n, _)| n.as_str()).collect();
+    let names: Vec<&str> = c.summaries.iter().map(|(n, _)| n.label()).collect();
     assert_eq!(names, ["hybrid", "fuzzy"]);
     assert_eq!(c.summaries[0].1, r.summary, "the first controller is the main run");
     let fuzzy = &c.summaries[1].1;

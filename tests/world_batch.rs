@@ -9,8 +9,8 @@ use hybridnav::harness::run_shared;
 use hybridnav::harness::{RunSettings, run_map};
 use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::scenario::{Density, Map};
-use hybridnav::sim::episode::Outcome;
-use hybridnav::sim::plant::{Regions, region::FRAME_MIN};
+use hybridnav::sim::Outcome;
+use hybridnav::sim::plant::{FRAME_MIN, Regions};
 
 /// A record without its wall-clock fields: what must not depend on K.
 fn deterministic(mut r: EpisodeRecord) -> EpisodeRecord {
@@ -241,7 +241,7 @@ fn the_loop_hands_the_plant_its_clearance_before_every_step() {
     use hybridnav::harness::run_loop;
     use hybridnav::math::{Pose, Real};
     use hybridnav::paper::robot::WheelSpeeds;
-    use hybridnav::sim::certificate::Certificate;
+    use hybridnav::sim::Certificate;
     use hybridnav::sim::plant::{Plant, RapierPlant};
 
     struct Recording<'a> {

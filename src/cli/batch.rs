@@ -4,18 +4,21 @@ use super::{ConfigArg, Controller, DisturbanceArgs, Selection, emit, write_file}
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use hybridnav::controller::Tracker;
-use hybridnav::experiments::stress::shrink::write_failure;
-use hybridnav::experiments::stress::summary::{BatchSettings, UnloadedMap};
-use hybridnav::experiments::stress::{Shard, StressReport, StressSpec, run_batch, run_batch_counted};
+use hybridnav::experiments::stress::{
+    BatchPlan, BatchSettings, EpisodeRecord, MapSource, Shard, StressReport, StressSpec, UnloadedMap, run_stress,
+    write_failures,
+};
 use hybridnav::experiments::sweep::{SweepParam, run_sweep};
+use hybridnav::harness::ControllerKind;
 use hybridnav::harness::RunSettings;
+use hybridnav::output::html::failure_replays;
+use hybridnav::output::text::{ablation_markdown, ablation_table, stress_summary, sweep_table};
 use hybridnav::paper::action_selection::SelectionRule;
-use hybridnav::scenario::clutter::{ClutterSpec, Density, generate};
+use hybridnav::scenario::{ClutterSpec, Density, generate};
 use hybridnav::scenario::{Map, MapSet};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Instant;
 
 /// Obstacle spacing on the command line.
 #[derive(Clone, Copy, ValueEnum)]
@@ -301,7 +304,7 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         let _ = args.disturbance.apply(args.set.config.load()?)?;
         let exe = std::env::current_exe().context("cannot find this executable")?;
         let results = std::path::absolute(results).context("cannot resolve --results")?;
-        let script = super::slurm::script(
+        let script = hybridnav::experiments::stress::slurm::script(
             &exe.display().to_string(),
             &args_without_slurm(),
             shards,
@@ -337,130 +340,54 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let tick = || bar.inc(1);
-    let started = Instant::now();
-    let (mut episodes, mut compare_episodes, ran_alone) = pool.install(|| {
-        let (main, alone) = run_batch_counted(&spec, maps, rule, &tick);
-        let (other, other_alone) =
-            if args.compare { run_batch_counted(&spec, maps, SelectionRule::Standard, &tick) } else { (Vec::new(), 0) };
-        (main, other, alone + other_alone)
-    });
-    batch_maps.label(&mut episodes);
-    batch_maps.label(&mut compare_episodes);
-    let wall = started.elapsed().as_secs_f64();
-    bar.finish_and_clear();
-
     let batch = BatchSettings {
         batch_maps: spec.maps,
         seed: spec.seed,
         obstacles: if fingerprint.is_some() { 0 } else { spec.clutter.obstacles },
-        density: if fingerprint.is_some() { "map-set".to_owned() } else { spec.clutter.density.label().to_owned() },
-        selection: rule.label().to_owned(),
-        controller: spec.settings.controller.label().to_owned(),
-        preset: args.set.config.preset_label().to_owned(),
+        density: if fingerprint.is_some() { MapSource::MapSet } else { MapSource::generated(spec.clutter.density) },
+        selection: rule,
+        controller: spec.settings.controller,
+        preset: args.set.config.preset(),
         compare: args.compare,
         map_set: fingerprint,
     };
-    let mut report = StressReport::new(batch, (shard != Shard::ALL).then_some(shard), episodes, compare_episodes, wall);
-    (report.world_batch, report.ran_alone) = (spec.world_batch_for(maps), ran_alone);
-    report.unloaded = batch_maps.unloaded.clone();
-    let mut split_failures = Vec::new();
-    if args.controllers.len() > 1 {
-        let mut runs = vec![(spec.settings.controller.label().to_owned(), report.episodes.clone())];
-        for &kind in &args.controllers[1..] {
-            let mut other = spec.clone();
-            other.settings.controller = kind.into();
-            let mut records = pool.install(|| run_batch(&other, maps, rule, &|| {}));
-            batch_maps.label(&mut records);
-            runs.push((other.settings.controller.label().to_owned(), records));
-        }
-        let comparison = hybridnav::experiments::stress::summary::ControllerComparison::of(&runs);
-        for (k, (name, records)) in runs.iter().enumerate().skip(1) {
-            let mut settings = spec.settings.clone();
-            settings.controller = args.controllers[k].into();
-            // Records come back in index order, like the maps.
-            for (r, (_, map)) in records.iter().zip(maps) {
-                if comparison.split_maps.contains(&r.index) && r.failed() {
-                    split_failures.push((name.clone(), r.clone(), map, settings.clone()));
-                }
-            }
-        }
-        report.controllers = Some(comparison);
-    }
+    let others: Vec<ControllerKind> = args.controllers.iter().skip(1).map(|&c| c.into()).collect();
+    let plan = BatchPlan { spec: &spec, maps, rule, compare: args.compare, others: &others };
+    let label = |records: &mut [EpisodeRecord]| batch_maps.label(records);
+    let outcome = pool.install(|| run_stress(&plan, batch, batch_maps.unloaded.clone(), &label, &tick));
+    bar.finish_and_clear();
+    let report = &outcome.report;
 
     if let Some(dir) = &args.failures {
-        // Both are in index order: the maps as generated, the episodes as sorted by the report.
-        let failing: Vec<_> = maps.iter().zip(&report.episodes).filter(|(_, e)| e.failed()).collect();
-        let written: Result<Vec<_>, std::io::Error> = pool.install(|| {
-            use rayon::prelude::*;
-            let preset = args.set.config.preset_label();
-            failing
-                .par_iter()
-                .map(|((_, map), record)| write_failure(dir, record, map, &spec.settings, preset))
-                .collect()
-        });
-        let written = written.with_context(|| format!("{}: cannot write a failure", dir.display()))?;
-        eprintln!("wrote {} failing maps (and shrunk copies) to {}", written.len(), dir.display());
         let preset = args.set.config.preset_label();
-        for (name, record, map, settings) in &split_failures {
-            let sub = dir.join(name);
-            std::fs::create_dir_all(&sub).with_context(|| format!("{}: cannot create", sub.display()))?;
-            write_failure(&sub, record, map, settings, preset)
-                .with_context(|| format!("{}: cannot write a failure", sub.display()))?;
-        }
-        if !split_failures.is_empty() {
+        let written = pool
+            .install(|| write_failures(dir, &outcome, maps, &spec.settings, preset))
+            .with_context(|| format!("{}: cannot write a failure", dir.display()))?;
+        eprintln!("wrote {} failing maps (and shrunk copies) to {}", written.failing, dir.display());
+        if written.split > 0 {
             eprintln!(
                 "wrote {} maps where another controller succeeded, under {}/<controller>/",
-                split_failures.len(),
+                written.split,
                 dir.display()
             );
         }
     }
 
     if let Some(path) = &args.html {
-        let failing: Vec<_> = maps.iter().zip(&report.episodes).filter(|(_, e)| e.failed()).take(MAX_REPLAYS).collect();
-        let replays: std::collections::BTreeMap<usize, hybridnav::output::html::ReplayData> = pool.install(|| {
-            use rayon::prelude::*;
-            failing
-                .par_iter()
-                .map(|((_, map), record)| (record.index, failure_replay(map, record, &spec.settings)))
-                .collect()
-        });
-        let page = hybridnav::output::html::report_page(&report, &report.to_text(), &replays);
+        let replays = pool.install(|| failure_replays(maps, report, &spec.settings, MAX_REPLAYS));
+        let page = hybridnav::output::html::report_page(report, &stress_summary(report), &replays);
         write_file(path, page.as_bytes())?;
     }
     if args.json {
-        emit(&format!("{}\n", serde_json::to_string(&report)?))?;
+        emit(&format!("{}\n", serde_json::to_string(report)?))?;
     } else {
-        emit(&format!("{}\n", report.to_text()))?;
+        emit(&format!("{}\n", stress_summary(report)))?;
     }
     Ok(batch_maps.status(if report.summary.collisions > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS }))
 }
 
 /// Failures a report page carries a replay of.
 const MAX_REPLAYS: usize = 100;
-
-/// A failing episode run again (the same map, settings and noise seed: the same run) with its
-/// steps kept, as a replay.
-fn failure_replay(
-    map: &hybridnav::scenario::Map,
-    record: &hybridnav::experiments::stress::EpisodeRecord,
-    batch: &RunSettings,
-) -> hybridnav::output::html::ReplayData {
-    let settings = hybridnav::experiments::stress::shrink::settings_of(record, batch);
-    let mut steps = Vec::new();
-    let result = hybridnav::harness::run_map(map, &settings, |r| steps.push(*r));
-    let name = record.map.clone().unwrap_or_else(|| format!("map {} (seed {})", record.index, record.seed));
-    let title = format!("{name}: {}, {}", result.outcome.label(), result.certificate.verdict.label());
-    let planned = hybridnav::guidance::planned_line(map, &settings.config);
-    hybridnav::output::html::ReplayData::new(
-        &title,
-        map,
-        &settings.config,
-        &result,
-        &steps,
-        planned.as_ref().map(|l| l.points()),
-    )
-}
 
 pub(crate) fn merge_command(args: MergeArgs) -> Result<ExitCode> {
     let mut reports = Vec::with_capacity(args.files.len());
@@ -474,7 +401,7 @@ pub(crate) fn merge_command(args: MergeArgs) -> Result<ExitCode> {
     if args.json {
         emit(&format!("{}\n", serde_json::to_string(&merged)?))?;
     } else {
-        emit(&format!("{}\n", merged.to_text()))?;
+        emit(&format!("{}\n", stress_summary(&merged)))?;
     }
     Ok(if merged.summary.collisions > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
 }
@@ -547,7 +474,7 @@ pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
     if args.json {
         emit(&format!("{}\n", serde_json::to_string(&report)?))?;
     } else {
-        emit(&report.to_text())?;
+        emit(&sweep_table(&report))?;
     }
     Ok(batch_maps.status(ExitCode::SUCCESS))
 }
@@ -585,7 +512,7 @@ struct AblationOutput<'a> {
 }
 
 pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
-    use hybridnav::experiments::ablation::{ladder, run_ablation, to_markdown};
+    use hybridnav::experiments::ablation::{ladder, run_ablation};
     let mut config = args.disturbance.apply(args.set.config.load()?)?;
     let set = args.set.map_set()?;
     let count = args.set.count(&set, args.maps, 1000)?;
@@ -621,7 +548,7 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
         };
         emit(&format!("{}\n", serde_json::to_string(&output)?))?;
     } else if args.markdown {
-        emit(&to_markdown(&rows))?;
+        emit(&ablation_markdown(&rows))?;
     } else {
         let maps = if from_files {
             format!("{count} maps from files")
@@ -635,7 +562,7 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
         };
         let mut text =
             format!("ablation: {maps}, {}, guidance {}\n", config.selection.rule.label(), config.guidance.mode.label());
-        text.push_str(&hybridnav::experiments::ablation::to_text(&rows));
+        text.push_str(&ablation_table(&rows));
         emit(&text)?;
     }
     Ok(batch_maps.status(ExitCode::SUCCESS))

@@ -4,7 +4,6 @@
 mod batch;
 mod import;
 mod single;
-mod slurm;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -166,9 +165,14 @@ impl ConfigArg {
         Ok(config)
     }
 
+    /// The preset the config is read over.
+    pub(crate) fn preset(&self) -> Preset {
+        Preset::from(self.preset)
+    }
+
     /// The preset's name, for reports and replay lines.
     pub(crate) fn preset_label(&self) -> &'static str {
-        Preset::from(self.preset).label()
+        self.preset().label()
     }
 }
 

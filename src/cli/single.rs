@@ -12,7 +12,7 @@ use clap::Args;
 use hybridnav::harness::{RunSettings, run_map};
 use hybridnav::output::report::RunReport;
 use hybridnav::scenario::Map;
-use hybridnav::sim::episode::StepRecord;
+use hybridnav::sim::StepRecord;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -137,8 +137,8 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
     } else {
         emit(&format!("{}\n", report.to_text()))?;
     }
-    let success = result.outcome == hybridnav::sim::episode::Outcome::Reached
-        && result.verdict() != hybridnav::sim::certificate::Verdict::Collision;
+    let success =
+        result.outcome == hybridnav::sim::Outcome::Reached && result.verdict() != hybridnav::sim::Verdict::Collision;
     Ok(if success { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }
 

@@ -1,7 +1,7 @@
 //! Watches: action selection tests only the obstacles near (l), and the safety filter is
 //! not evaluated, for as long as no other obstacle can have come near, with the same answer.
 //!
-//! NOTE: selection tested every obstacle every step, a tenth of a batched stress step's
+//! NOTE: testing every obstacle every step costs about a tenth of a batched stress step's
 //! instructions, though on a sparse map at most a few obstacles are ever near (l). The
 //! distance D from Cᵢ to the segment (l) is 1-Lipschitz in each end of (l): every point of
 //! (l) moves by a convex mix of the ends' moves. An annoying obstacle has D ≤ Rc (`proposed`)
@@ -9,13 +9,14 @@
 //! sᵢ = Dᵢ − Rcᵢ − ξ measured once, the obstacles with sᵢ ≤ [`WATCH_REACH`] are the only
 //! ones that can be annoying or urgent while neither end of (l) has moved the smallest sᵢ of
 //! the others. Selection tests them alone, in index order, so it picks what the full test
-//! picks, ties included: results are bit for bit the same (tested, and on every map of the
-//! stress, BARN and robustness runs). Measured effect: the README's performance section.
+//! picks, ties included: results are bit for bit the same (tested against the watchless
+//! reference, `crate::reference::without_watches`). Measured effect: docs/performance.md.
 //!
 //! The safety filter's watch is the same idea: where every clearance is large enough for the
 //! speed commanded, no barrier binds ([`SafetyFilter::leaves_unchanged`]), and the filter,
-//! which measured the obstacles around the robot every step (a quarter of a sparse stress
-//! step's controller work), is skipped; its last measurement bounds the clearances since.
+//! which otherwise measures the obstacles around the robot every step (a quarter of a sparse
+//! stress step's controller work), is skipped; its last measurement bounds the clearances
+//! since.
 
 use crate::extensions::SafetyFilter;
 use crate::interface::ObstacleSet;

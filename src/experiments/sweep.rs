@@ -68,7 +68,7 @@ pub struct SweepRow {
     /// The level.
     pub level: f64,
     /// `smc` or `pid`.
-    pub tracker: String,
+    pub tracker: Tracker,
     /// Maps run.
     pub maps: usize,
     /// Reached without collision / maps.
@@ -86,7 +86,7 @@ impl SweepRow {
         let s = Summary::of(episodes);
         Self {
             level,
-            tracker: tracker.label().to_owned(),
+            tracker,
             maps: s.maps,
             success_rate: s.success_rate,
             collisions: s.collisions,
@@ -104,7 +104,7 @@ pub struct SweepReport {
     /// One row per level and tracker, levels in the order given.
     pub rows: Vec<SweepRow>,
     /// Per tracker, the first level whose success rate is below 95 % (`None`: never).
-    pub first_level_below_95: Vec<(String, Option<f64>)>,
+    pub first_level_below_95: Vec<(Tracker, Option<f64>)>,
 }
 
 /// Runs the sweep on `maps` (of `spec`'s batch), on the current rayon pool. Every level and
@@ -131,47 +131,7 @@ pub fn run_sweep(
     }
     let first_level_below_95 = trackers
         .iter()
-        .map(|t| {
-            (
-                t.label().to_owned(),
-                rows.iter().find(|r| r.tracker == t.label() && r.success_rate < 0.95).map(|r| r.level),
-            )
-        })
+        .map(|t| (*t, rows.iter().find(|r| r.tracker == *t && r.success_rate < 0.95).map(|r| r.level)))
         .collect();
     Ok(SweepReport { param, rows, first_level_below_95 })
-}
-
-impl SweepReport {
-    /// The table as text.
-    pub fn to_text(&self) -> String {
-        let mut text = format!(
-            "{:>10} {:>7} {:>6} {:>9} {:>10} {:>16} {:>12}\n",
-            self.param.label(),
-            "tracker",
-            "maps",
-            "success",
-            "collisions",
-            "track err (med)",
-            "path (med)"
-        );
-        for r in &self.rows {
-            text.push_str(&format!(
-                "{:>10} {:>7} {:>6} {:>8.1}% {:>10} {:>14.2} mm {:>10.4} m\n",
-                r.level,
-                r.tracker,
-                r.maps,
-                100.0 * r.success_rate,
-                r.collisions,
-                1000.0 * r.median_tracking_error_m,
-                r.median_path_length_m
-            ));
-        }
-        for (tracker, level) in &self.first_level_below_95 {
-            match level {
-                Some(l) => text.push_str(&format!("{tracker}: success below 95 % from {} = {l}\n", self.param.label())),
-                None => text.push_str(&format!("{tracker}: success stays at or above 95 % over these levels\n")),
-            }
-        }
-        text
-    }
 }

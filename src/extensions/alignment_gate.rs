@@ -6,7 +6,8 @@
 //! On the sliding surface αe ≈ −γ is small and g ≈ 1, so nothing changes there. The reference
 //! the law sees is the slowed one: speed g·vr, turn rate g·wr and d(g·vr)/dt = ġ·vr + g²·v̇r,
 //! with ġ by finite difference over the control step. Measured effect: see the ablation table
-//! in the README. Off: `extensions.alignment_gate.enabled: false` (the paper's constant profile).
+//! in docs/extensions.md. Off: `extensions.alignment_gate.enabled: false` (the paper's
+//! constant profile).
 
 use crate::math::Real;
 use crate::paper::limit_cycle::Reference;

@@ -5,9 +5,9 @@
 //! NOTE: where convergence circles overlap, one obstacle's limit cycle runs into its
 //! neighbour's disc; the safety filter then holds the robot a hair from a cylinder and it
 //! jiggles there until the run ends `stuck` (BARN, dense clutter). A Bug algorithm cannot be
-//! trapped that way. Measured effect: see the ablation table in the README; with it on,
-//! `reversal` (12 s) never acts, since the escape's stall (8 s) comes first. Off:
-//! `extensions.boundary_escape.enabled: false`.
+//! trapped that way. Measured effect: see the ablation table in docs/extensions.md (the
+//! escape's own page: docs/escape-and-guidance.md); with it on, `reversal` (12 s) never acts,
+//! since the escape's stall (8 s) comes first. Off: `extensions.boundary_escape.enabled: false`.
 //!
 //! # The rule
 //! - **Hit.** Avoidance has made less than `min_progress` towards the target for `after`
@@ -52,8 +52,8 @@
 //!   labels come from the map's overlaps.
 //!
 //! The hit could also come at once, when the virtual target enters a neighbour's disc (the
-//! limit cycle blocked): measured worse (dense 990/987/983 reached on seeds 0–2 against
-//! 995/996/992 for the stall, in a version with an unpin rule since dropped), it is not kept.
+//! limit cycle blocked): that measured worse on dense maps than waiting for the stall, so the
+//! hit waits for it.
 
 use crate::interface::ObstacleSet;
 use crate::math::{ParamError, Real, Vec2, check_positive};

@@ -3,7 +3,7 @@
 //! NOTE: with the literal Dro ≤ Rc the robot is handed to the limit cycle when it is already
 //! δ = 1 cm from the obstacle, heading at it at 0.2 m/s; the turn onto the circle then costs
 //! more than δ. It changes nothing under `proposed`. Measured effect: see the ablation table
-//! in the README (the `standard` rows). Off: `extensions.detection_margin.enabled: false`.
+//! in docs/extensions.md (the `standard` rows). Off: `extensions.detection_margin.enabled: false`.
 
 use crate::math::{ParamError, Real, check_non_negative};
 use crate::paper::action_selection::PAPER_DETECTION_MARGIN;

@@ -4,7 +4,8 @@
 //! 0.001 rad and the cross-track error decays with a time constant of about 100 s. κ measures
 //! ye in units of Rc and vr in units of ω0·Rc, the same scaling as SPEC §4's field; it equals the
 //! paper's surface for Rc = 1, ω0 = 1 (Figures 11–12). Measured effect: see the ablation table
-//! in the README. Off: `extensions.dimensionless_surface.enabled: false` (κ = 1, the literal form).
+//! in docs/extensions.md. Off: `extensions.dimensionless_surface.enabled: false` (κ = 1, the
+//! literal form).
 
 use crate::math::Real;
 use crate::paper::limit_cycle::LimitCycle;

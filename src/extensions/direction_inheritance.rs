@@ -5,7 +5,7 @@
 //! that direction, so the robot follows the cluster's outer boundary. The latch lasts while
 //! avoidance goes on, and is cleared when the robot returns to attraction: a later encounter
 //! with the same cluster applies eq. (9) afresh. Measured effect: see the ablation table in
-//! the README. Off: `extensions.inherit_direction.enabled: false`.
+//! docs/extensions.md. Off: `extensions.inherit_direction.enabled: false`.
 
 use crate::paper::limit_cycle::Direction;
 use serde::{Deserialize, Serialize};

@@ -5,8 +5,9 @@
 //! cannot turn: a robot that starts facing away from a target 1 m off drives away on a circle
 //! of metres. The cap d ≤ d_max − (d_max − d_L)·min(1, |φ|/φ_full) lets the target's bearing
 //! reach the L row, which steers; below d_L (0.525 m) nothing changes, and with the target
-//! ahead the VL row still cruises. Measured effect: see the ablation table in the README.
-//! Off: `extensions.far_field_turning.enabled: false` (the paper's clamp alone).
+//! ahead the VL row still cruises. Measured effect: see the ablation table in
+//! docs/extensions.md (the `standard` rows). Off: `extensions.far_field_turning.enabled:
+//! false` (the paper's clamp alone).
 
 use crate::math::{ParamError, Real, check_range};
 use crate::paper::attraction::TargetInputs;

@@ -3,10 +3,11 @@
 //!
 //! NOTE: the paper re-applies §3.2 every step; with two annoying obstacles the nearest
 //! projection on (l) can swap as the robot orbits, and every swap restarts the virtual target
-//! (SPEC §3's flip-flop). Measured, it does more harm than good once `urgency` is on: with
-//! `stress --maps 1000 --density dense --obstacles 30` the default reaches 98.4 % without it
-//! and 96.2 % with it (seed 1: 98.4 % against 95.5 %), sparse maps 100 % either way. So it is
-//! off in both presets; on: `extensions.keep_active.enabled: true`.
+//! (SPEC §3's flip-flop). Measured, it does more harm than good once `urgency` is on: the
+//! default reaches 99.2 % of 1000 dense maps without it and 98.5 % with it, 99.3 % of the BARN
+//! worlds against 97.7 %, sparse maps 100 % either way (the `+ keep_active` rows of the
+//! ablation table in docs/extensions.md). So it is off in both presets; on:
+//! `extensions.keep_active.enabled: true`.
 
 use serde::{Deserialize, Serialize};
 

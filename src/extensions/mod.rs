@@ -1,5 +1,5 @@
 //! Our additions to the paper's controller, one file each: what it changes, why (a `NOTE`),
-//! its measured effect (the ablation table in the README) and its switch. The paper's
+//! its measured effect (the ablation table in docs/extensions.md) and its switch. The paper's
 //! blocks in `crate::paper` know nothing of these; `crate::controller` composes both.
 //!
 //! Every extension has `enabled`; the `paper` preset turns all of them off

@@ -4,7 +4,7 @@
 //! Rc is shrunk to halfway between the body contact Rr + Ro and the target's distance, which
 //! keeps clearance while the orbit passes outside the target. Generated sparse maps keep the
 //! target outside every circle, so this acts on dense maps only. Measured effect: see the
-//! ablation table in the README. Off: `extensions.rc_shrink.enabled: false`.
+//! ablation table in docs/extensions.md. Off: `extensions.rc_shrink.enabled: false`.
 
 use crate::math::{ParamError, Real, Vec2, check_non_negative};
 use crate::scenario::Obstacle;

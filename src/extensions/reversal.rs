@@ -5,7 +5,8 @@
 //! otherwise hold the robot on the same arc until the run ends `stuck`. The reversed direction
 //! is latched for the cluster (see `direction_inheritance`). With `boundary_escape` on, whose
 //! stall (8 s by default) comes first, it never acts; it matters with the escape off. Measured
-//! effect: see the ablation table in the README. Off: `extensions.reversal.enabled: false`.
+//! effect: see the ablation table in docs/extensions.md. Off: `extensions.reversal.enabled:
+//! false`.
 
 use crate::math::{ParamError, Real, Vec2, check_non_negative, check_positive};
 use serde::{Deserialize, Serialize};

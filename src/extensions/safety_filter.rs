@@ -3,7 +3,7 @@
 //!
 //! NOTE: reactive avoidance alone lets the robot touch where circles overlap or the turn onto
 //! the circle is late; the filter is what makes dense clutter collision-free. Measured effect:
-//! see the ablation table in the README. Off: `extensions.safety_filter.enabled: false`.
+//! see the ablation table in docs/extensions.md. Off: `extensions.safety_filter.enabled: false`.
 //!
 //! For a disc robot the clearance cᵢ to obstacle i changes only with the forward speed:
 //! ċᵢ = −v·cos θᵢ, θᵢ the angle between the heading and the obstacle's centre. Keeping

@@ -4,8 +4,8 @@
 //! NOTE: the paper's rules look along (l), but the robot does not always move along (l): it
 //! may start facing away, or orbit into a neighbour's circle. With `keep_active` on (off by
 //! default), the active obstacle is also kept while it is urgent, and another urgent obstacle
-//! takes over only when the robot is `hysteresis` deeper inside its circle. Measured effect: see the ablation table
-//! in the README. Off: `extensions.urgency.enabled: false`.
+//! takes over only when the robot is `hysteresis` deeper inside its circle. Measured effect:
+//! see the ablation table in docs/extensions.md. Off: `extensions.urgency.enabled: false`.
 
 use crate::math::{ParamError, Real, Vec2, check_non_negative};
 use serde::{Deserialize, Serialize};

@@ -5,7 +5,7 @@
 //! form a wall or a notch it orbits or stops (dense clutter and BARN end `stuck` in a few per
 //! cent of maps). Navigation stacks pair a local controller with a global planner; this is that
 //! pairing, off by default so that the paper's reactive behaviour stays the subject of the
-//! default runs. Measured effect: the README's guidance table.
+//! default runs. Measured effect: the guidance table in docs/escape-and-guidance.md.
 //!
 //! # How the paper's controller is fed
 //! The controller is unchanged and sees only a moving target, the carrot: the point
@@ -18,8 +18,8 @@
 //! filter and the certificate are unchanged. One more rule (`turn_behind`): a carrot behind the
 //! robot is moved out along its ray to the fuzzy L set's centre, so that a robot starting with
 //! its back to the path turns round as it would for a distant target, instead of looping at
-//! the carrot's short range (measured: the sparse median path 3.7 % → 1.9 % over the
-//! reactive one).
+//! the carrot's short range (without it the sparse median path is 3.7 % longer than the
+//! reactive one, with it 1.9 %: docs/escape-and-guidance.md).
 //!
 //! # Planning and replanning
 //! Once per map, [`TangentGraph`] plans the exact shortest path of the robot's centre outside

@@ -179,7 +179,8 @@ impl TangentGraph {
 }
 
 /// Work one plan may do by default, in disc pairs examined plus grid cells walked by segment
-/// tests: about 2 s on this machine. A BARN world takes ~10⁴, 3 000 dense obstacles 7·10⁶.
+/// tests: about 2 s on a 2-core test machine (`cargo bench --bench planner` times plans). A
+/// BARN world takes ~10⁴, 3 000 dense obstacles 7·10⁶.
 pub const DEFAULT_BUDGET: u64 = 50_000_000;
 
 /// Why a plan has no path.

@@ -4,8 +4,9 @@ use super::ControllerKind;
 use crate::config::Config;
 use crate::paper::action_selection::SelectionRule;
 use crate::scenario::Map;
+use crate::sim::plant::Plant;
 use crate::sim::plant::Regions;
-use crate::sim::{EpisodeResult, Plant, PlantKind, SimSettings, StepRecord, run_on, run_with, world_batch};
+use crate::sim::{EpisodeResult, PlantKind, SimSettings, StepRecord, run_on, run_with, world_batch};
 
 /// Everything one run needs besides the map: the config and the choices a CLI user makes.
 #[derive(Debug, Clone)]

@@ -273,8 +273,8 @@ impl ObstacleSet {
 }
 
 /// Up to this many obstacles, action selection tests them all: the grid walk's fixed cost
-/// (about 250 ns) is more than a scan of 100 obstacles (measured: 54 against 288 ns at 20
-/// obstacles, 330 against 607 ns at 100; the two meet near 200).
+/// (about 250 ns) is more than a scan of 100 obstacles. The `selection` group of
+/// `cargo bench --bench controller` times both sides of the limit (docs/performance.md).
 pub const SCAN_LIMIT: usize = 128;
 
 /// The parameter range [t0, t1] ⊂ [0, 1] of the segment `start + t·seg` inside the box

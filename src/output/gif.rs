@@ -6,7 +6,7 @@ use crate::math::{Real, Vec2};
 use crate::output::plot::PlotError;
 use crate::paper::hybrid::Mode;
 use crate::scenario::Map;
-use crate::sim::episode::StepRecord;
+use crate::sim::StepRecord;
 use plotters::prelude::*;
 use std::path::Path;
 

@@ -5,4 +5,5 @@ pub mod gif;
 pub mod html;
 pub mod plot;
 pub mod report;
+pub mod text;
 pub mod trace;

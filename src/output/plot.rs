@@ -3,8 +3,8 @@
 use crate::experiments::surface::SurfacePoint;
 use crate::math::Real;
 use crate::paper::hybrid::Mode;
-use crate::scenario::map::Map;
-use crate::sim::episode::StepRecord;
+use crate::scenario::Map;
+use crate::sim::StepRecord;
 use plotters::prelude::*;
 
 /// A plotting failure (the message of plotters' backend error).
@@ -180,7 +180,7 @@ pub fn plot_sweep(report: &crate::experiments::sweep::SweepReport) -> Result<Str
             chart
                 .draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))
                 .map_err(err)?
-                .label(tracker.clone())
+                .label(tracker.label())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
             chart.draw_series(points.iter().map(|&p| Circle::new(p, 4, colour.filled()))).map_err(err)?;
         }

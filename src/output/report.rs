@@ -1,6 +1,6 @@
 //! What a run reports: the JSON object of `hybridnav run --json` and the human summary.
 
-use crate::sim::episode::EpisodeResult;
+use crate::sim::EpisodeResult;
 use serde::Serialize;
 
 /// The `--json` object of one run (keys are part of the CLI contract).
@@ -46,7 +46,7 @@ pub struct RunReport<'a> {
     /// Wall-clock time of the whole run, planning included \[ms\] (not deterministic).
     pub wall_ms: f64,
     /// First contact, if any.
-    pub contact: Option<crate::sim::certificate::Contact>,
+    pub contact: Option<crate::sim::Contact>,
     /// Under guidance: the first planned path's length \[m\], the planning time \[ms\] (wall
     /// clock) and the replans (`null` without guidance).
     pub guidance: Option<GuidanceReport>,
@@ -56,7 +56,7 @@ pub struct RunReport<'a> {
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct GuidanceReport {
     /// `planned`, `unreachable` or `undecided` (the budget ran out; the run went on reactive).
-    pub plan: crate::sim::episode::PlanStatus,
+    pub plan: crate::sim::PlanStatus,
     /// Length of the first plan \[m\] (0 unless planned).
     pub planned_length_m: f64,
     /// Planning time, replans included \[ms\].
@@ -96,7 +96,7 @@ impl<'a> RunReport<'a> {
             controller_step_ns: result.controller_step_ns,
             wall_ms: result.wall_ms,
             contact: c.contact,
-            guidance: (result.plan != crate::sim::episode::PlanStatus::Off).then_some(GuidanceReport {
+            guidance: (result.plan != crate::sim::PlanStatus::Off).then_some(GuidanceReport {
                 plan: result.plan,
                 planned_length_m: result.planned_length_m,
                 planning_ms: result.planning_ms,

@@ -1,6 +1,6 @@
 //! Per-step trace of a run as CSV (`hybridnav run --trace FILE.csv`).
 
-use crate::sim::episode::StepRecord;
+use crate::sim::StepRecord;
 use std::io::Write;
 
 /// The CSV header.

@@ -25,8 +25,9 @@ pub struct SlidingModeParams {
 impl Default for SlidingModeParams {
     fn default() -> Self {
         // NOTE: SPEC §5's gains. k2 = 5 rad/s, not the 1 rad/s of public sliding-mode unicycle
-        // code: at 1 rad/s the 90° turn onto the circle under the `standard` rule costs more
-        // than δ (extensions off: 110 of 300 sparse maps collide at k2 = 1, 14 at k2 = 5).
+        // code: at 1 rad/s the turn onto the circle costs more than δ (the ablation's `k2 = 1`
+        // rows in docs/extensions.md: the paper preset reaches 37.5 % of 1000 sparse maps at
+        // k2 = 1 against 69.9 % at k2 = 5).
         Self { k1: 0.1, k2: 5.0, phi1: 0.01, phi2: 0.05, exact_angular_law: false }
     }
 }

@@ -3,7 +3,7 @@
 
 use crate::math::{Pose, Real, Vec2};
 use crate::scenario::Obstacle;
-use crate::scenario::map::{Map, Point};
+use crate::scenario::{Map, Point};
 use rand_chacha::ChaCha8Rng;
 use rand_core::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};

@@ -1,12 +1,12 @@
 //! Scenarios: map files and their checks, circular obstacles, the seeded clutter generator.
 
 pub mod barn;
-pub mod clutter;
-pub mod map;
-pub mod map_set;
+mod clutter;
+mod map;
+mod map_set;
 mod obstacle;
 
-pub use clutter::{ClutterSpec, Density, generate};
-pub use map::{Map, Point};
-pub use map_set::MapSet;
+pub use clutter::{ClutterSpec, CrowdedError, Density, generate};
+pub use map::{MAX_EXTENT, MAX_OBSTACLES, Map, Point};
+pub use map_set::{Loaded, MapSet, MapSetError};
 pub use obstacle::{Obstacle, clearance_scale};

@@ -66,8 +66,8 @@ pub struct CertificateReport {
 }
 
 /// Up to this many obstacles the certificate scans them (the nearest clearance, and the swept
-/// step's exact pass) instead of searching its BVH: `hybridnav bench`'s certificate step went
-/// from 66 to 23 ns on a 10-obstacle map and from 104 to 51 ns on a 30-obstacle one.
+/// step's exact pass) instead of searching its BVH: on maps this small a scan costs less than
+/// the search. `hybridnav bench` times the certificate step (docs/performance.md).
 pub const SCAN_LIMIT: usize = 64;
 
 /// On a map searched through the BVH, obstacles farther than this beyond the nearest one \[m\]
@@ -172,7 +172,7 @@ impl Certificate {
     }
 
     /// The smallest clearance at `p` and its obstacle (ties: the lower index): by a scan of
-    /// parry's ball–ball distance up to [`SCAN_LIMIT`] obstacles, by best-first search of the
+    /// parry's ball–ball distance up to `SCAN_LIMIT` (64) obstacles, by best-first search of the
     /// BVH above, or where the robot overlaps an obstacle (the penetration depth is parry's
     /// contact query).
     pub fn clearance_at(&self, p: Vec2) -> (Real, Option<usize>) {
@@ -298,7 +298,7 @@ impl Certificate {
     }
 
     /// [`Certificate::observe`] for a motion that may leave the straight segment by up to
-    /// `bend` \[m\] (an arc's sagitta, see [`crate::sim::Plant::bend`]): the path is then within
+    /// `bend` \[m\] (an arc's sagitta, see [`crate::sim::plant::Plant::bend`]): the path is then within
     /// `bend` of the chord and `bend` longer at most, so the interval's clearance is the chord's
     /// less `bend` — a lower bound, exact again as `bend` → 0.
     pub fn observe_bent(&mut self, t1: Real, p1: Vec2, bend: Real) -> Real {

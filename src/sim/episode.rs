@@ -3,11 +3,11 @@
 use crate::interface::{ControlOutput, Controller};
 use crate::math::{ParamError, check_finite, check_positive, check_range};
 use crate::math::{Pose, Real};
-use crate::scenario::map::Map;
+use crate::scenario::Map;
 use crate::sim::SimParams;
-use crate::sim::certificate::{CertificateReport, Verdict};
 use crate::sim::closed_loop::ClosedLoop;
 use crate::sim::plant::{KinematicPlant, Plant, RapierPlant};
+use crate::sim::{CertificateReport, Verdict};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -115,7 +115,7 @@ pub struct StepRecord {
     pub time: Real,
     /// Pose the controller saw.
     pub pose: Pose,
-    /// (sin, cos) of its heading as the plant gave them ([`crate::sim::Plant::heading_trig`]),
+    /// (sin, cos) of its heading as the plant gave them ([`crate::sim::plant::Plant::heading_trig`]),
     /// what the controller and the wheel model used.
     pub heading_trig: (Real, Real),
     /// What the controller did.

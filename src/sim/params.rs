@@ -1,7 +1,8 @@
 //! What the plant, the certificate and the episode loop read of the configuration: a
 //! borrowed view of their blocks, so that the simulation takes no `Config`.
 
-use super::{DisturbanceParams, EpisodeParams, PlantParams};
+use super::plant::PlantParams;
+use super::{DisturbanceParams, EpisodeParams};
 use crate::extensions::RcShrink;
 use crate::guidance::GuideSetup;
 use crate::interface::{IndexParams, IndexSetup};

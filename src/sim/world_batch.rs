@@ -10,24 +10,24 @@
 //! - positions: a region's offset does not change the bits ([`Regions`]);
 //! - contacts: rapier lays out the whole world's contact constraints together (coloured, in
 //!   SIMD lanes), so a step in which the solver pushes on a robot can come out differently
-//!   beside other robots than alone (measured: about 10⁻¹² m of path, on 8 of 48 dense maps
-//!   under the paper's preset, where robots hit obstacles). Such an episode (pushed, or
-//!   touching: [`ContactState`]) leaves the world at that step and runs again alone; under
-//!   the default preset robots keep off obstacles and that is rare. So does a robot that
-//!   leaves its region.
+//!   beside other robots than alone (by about 10⁻¹² m of path, where robots hit obstacles, as
+//!   under the paper's preset). Such an episode (pushed, or touching: [`ContactState`])
+//!   leaves the world at that step and runs again alone; under the default preset robots keep
+//!   off obstacles and that is rare (the `stress` summary counts the re-runs, `ran_alone` in
+//!   its JSON; docs/performance.md). So does a robot that leaves its region.
 //!
 //! Wall-clock fields share each world step (less the time spent setting up new maps, which
 //! goes to each new map) equally among the episodes stepped.
 
 use crate::interface::Controller;
 use crate::math::Real;
-use crate::scenario::map::Map;
+use crate::scenario::Map;
 use crate::sim::SimParams;
 use crate::sim::closed_loop::ClosedLoop;
 use crate::sim::episode::{EpisodeResult, SimSettings, run_with};
 #[cfg(doc)]
-use crate::sim::plant::rapier::ContactState;
-use crate::sim::plant::region::Interior;
+use crate::sim::plant::ContactState;
+use crate::sim::plant::Interior;
 use crate::sim::plant::{Regions, RobotBody, empty_world, far_pairs};
 use rapier2d_f64::prelude::PhysicsWorld;
 use std::time::Instant;
@@ -63,7 +63,7 @@ pub fn run_shared<'a>(
     mut done: impl FnMut(usize, EpisodeResult),
 ) -> usize {
     let capacity = capacity.clamp(1, regions.capacity());
-    let mut world = empty_world(&config);
+    let mut world = empty_world(config);
     let dt = config.plant.time_step;
     let mut slots: Vec<Option<Slot<'a>>> = (0..capacity).map(|_| None).collect();
     let mut fill = |world: &mut PhysicsWorld,
@@ -73,8 +73,8 @@ pub fn run_shared<'a>(
         // Maps that end before their first step (unreachable, already there) end here.
         while let Some((index, map, noise_seed)) = next() {
             let began = Instant::now();
-            let offset = regions.offset(region, map.start.position(), &map.obstacles, &config);
-            let body = RobotBody::insert(world, &config, map.start, &map.obstacles, offset);
+            let offset = regions.offset(region, map.start.position(), &map.obstacles, config);
+            let body = RobotBody::insert(world, config, map.start, &map.obstacles, offset);
             let start = body.read(world);
             let start = (start.pose, start.heading_trig);
             let mut run = ClosedLoop::new(map, config, noise_seed, controller(), dt, start);

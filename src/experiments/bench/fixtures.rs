@@ -145,7 +145,7 @@ pub struct BareWorld {
 }
 
 impl BareWorld {
-    /// The world of `map`, built as [`crate::sim::RapierPlant`] builds it.
+    /// The world of `map`, built as [`crate::sim::plant::RapierPlant`] builds it.
     pub fn new(map: &Map, config: &Config) -> Self {
         let (world, robot) = RobotBody::alone(config, map.start, &map.obstacles);
         Self { world, robot }
@@ -222,13 +222,13 @@ pub struct RecordedEpisode {
 
 /// The plant of a recorded run: the rapier plant, logging.
 struct Recorder {
-    plant: crate::sim::RapierPlant,
+    plant: crate::sim::plant::RapierPlant,
     wheels: Vec<WheelSpeeds>,
     velocities: Vec<(Vec2, Real)>,
     actuated: Vec<bool>,
 }
 
-impl crate::sim::Plant for Recorder {
+impl crate::sim::plant::Plant for Recorder {
     fn pose(&self) -> Pose {
         self.plant.pose()
     }
@@ -255,7 +255,7 @@ impl crate::sim::Plant for Recorder {
 /// Runs `map` under `config` and records it.
 pub fn record_episode(map: &Map, config: &Config) -> RecordedEpisode {
     let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
-    let plant = crate::sim::RapierPlant::new(config, map.start, &map.obstacles);
+    let plant = crate::sim::plant::RapierPlant::new(config, map.start, &map.obstacles);
     let mut recorder = Recorder { plant, wheels: Vec::new(), velocities: Vec::new(), actuated: Vec::new() };
     let (mut poses, mut heading_trigs) = (Vec::new(), Vec::new());
     let _ = crate::harness::run_loop(&mut recorder, map, &settings, |r| {

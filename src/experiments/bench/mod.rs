@@ -14,7 +14,7 @@ use crate::interface::ObstacleSet;
 use crate::math::{Real, Vec2};
 use crate::paper::action_selection::SelectionRule;
 use crate::paper::attraction::AttractionController;
-use crate::sim::certificate::Certificate;
+use crate::sim::Certificate;
 use crate::sim::plant::{Plant, RapierPlant};
 use fixtures::{
     AvoidanceBench, BareWorld, RecordedEpisode, fuzzy_inputs, probe_poses, record_episode, replay_scenes, scene,

@@ -1,21 +1,28 @@
 //! Stress testing in random clutter: many seeded maps run in parallel, summarised
 //! deterministically, failures captured and shrunk, shards merged.
 
-pub mod shard;
-pub mod shrink;
-pub mod summary;
+mod batch;
+mod shard;
+mod shrink;
+pub mod slurm;
+mod summary;
 
-pub use shard::Shard;
-pub use summary::{Comparison, Distribution, StressReport, Summary};
+pub use batch::{BatchOutcome, BatchPlan, FailuresWritten, SplitFailure, run_stress, write_failures};
+pub use shard::{Shard, ShardError};
+pub use shrink::{FailureKind, replay_command, settings_of, shrink, write_failure};
+pub use summary::{
+    BatchSettings, Comparison, ControllerComparison, Distribution, MapSource, MergeError, PlanningCost, StressReport,
+    Summary, UnloadedMap,
+};
 
 use crate::harness::run_shared;
 use crate::harness::{RunSettings, run_map};
 use crate::paper::action_selection::SelectionRule;
-use crate::scenario::clutter::{ClutterSpec, CrowdedError, generate};
-use crate::scenario::map::Map;
-use crate::sim::certificate::Verdict;
-use crate::sim::episode::{EpisodeResult, Outcome, PlantKind};
+use crate::scenario::Map;
+use crate::scenario::{ClutterSpec, CrowdedError, generate};
+use crate::sim::Verdict;
 use crate::sim::plant::Regions;
+use crate::sim::{EpisodeResult, Outcome, PlantKind};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -57,7 +64,7 @@ pub struct EpisodeRecord {
     pub replans: u32,
     /// What guidance planned (`off` without).
     #[serde(default)]
-    pub plan: crate::sim::episode::PlanStatus,
+    pub plan: crate::sim::PlanStatus,
     /// Wall-clock time of the whole episode, planning included \[ms\] (not part of
     /// determinism).
     #[serde(default)]

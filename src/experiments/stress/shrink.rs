@@ -3,9 +3,9 @@
 
 use super::EpisodeRecord;
 use crate::harness::{RunSettings, run_map};
-use crate::scenario::map::Map;
-use crate::sim::certificate::Verdict;
-use crate::sim::episode::Outcome;
+use crate::scenario::Map;
+use crate::sim::Outcome;
+use crate::sim::Verdict;
 use std::path::{Path, PathBuf};
 
 /// How a run failed: its outcome, and whether it collided.

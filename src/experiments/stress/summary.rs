@@ -1,8 +1,12 @@
 //! The stress summary: counts, distributions, the paired comparison, and `merge`.
 
 use super::{EpisodeRecord, Shard};
-use crate::sim::certificate::Verdict;
-use crate::sim::episode::Outcome;
+use crate::config::Preset;
+use crate::harness::ControllerKind;
+use crate::paper::action_selection::SelectionRule;
+use crate::scenario::Density;
+use crate::sim::Outcome;
+use crate::sim::Verdict;
 use serde::{Deserialize, Serialize};
 
 /// min, median, p95 and max of a sample (nearest rank; all 0 for an empty sample).
@@ -123,8 +127,7 @@ pub struct PlanningCost {
 
 impl PlanningCost {
     fn of(episodes: &[EpisodeRecord]) -> Option<Self> {
-        let planned: Vec<&EpisodeRecord> =
-            episodes.iter().filter(|e| e.plan != crate::sim::episode::PlanStatus::Off).collect();
+        let planned: Vec<&EpisodeRecord> = episodes.iter().filter(|e| e.plan != crate::sim::PlanStatus::Off).collect();
         if planned.is_empty() {
             return None;
         }
@@ -134,7 +137,7 @@ impl PlanningCost {
             per_episode_ms: Distribution::of(planned.iter().map(|e| e.planning_ms).collect()),
             share_of_wall_time: if wall > 0.0 { planning / wall } else { 0.0 },
             replans: planned.iter().map(|e| e.replans as u64).sum(),
-            undecided: planned.iter().filter(|e| e.plan == crate::sim::episode::PlanStatus::Undecided).count(),
+            undecided: planned.iter().filter(|e| e.plan == crate::sim::PlanStatus::Undecided).count(),
         })
     }
 }
@@ -189,15 +192,15 @@ impl Comparison {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ControllerComparison {
     /// (controller, its summary), in the order given.
-    pub summaries: Vec<(String, Summary)>,
+    pub summaries: Vec<(ControllerKind, Summary)>,
     /// Map indices where at least one controller succeeded and at least one failed.
     pub split_maps: Vec<usize>,
 }
 
 impl ControllerComparison {
     /// Pairs the controllers' episodes by map index.
-    pub fn of(runs: &[(String, Vec<EpisodeRecord>)]) -> Self {
-        let summaries = runs.iter().map(|(name, e)| (name.clone(), Summary::of(e))).collect();
+    pub fn of(runs: &[(ControllerKind, Vec<EpisodeRecord>)]) -> Self {
+        let summaries = runs.iter().map(|(kind, e)| (*kind, Summary::of(e))).collect();
         let mut split_maps = Vec::new();
         if let Some((_, first)) = runs.first() {
             for (k, e) in first.iter().enumerate() {
@@ -208,24 +211,6 @@ impl ControllerComparison {
             }
         }
         Self { summaries, split_maps }
-    }
-
-    /// A human table.
-    pub fn to_text(&self) -> String {
-        let mut text = String::from("\n  controllers on the same maps:");
-        for (name, s) in &self.summaries {
-            text.push_str(&format!(
-                "\n    {name:<8} reached {:>5.1} %, collisions {}, stuck {}, margin runs {}, path median {:.4} m, step median {:.0} ns",
-                100.0 * s.success_rate,
-                s.collisions,
-                s.stuck,
-                s.margin_runs,
-                s.path_length_m.median,
-                s.controller_step_ns.median
-            ));
-        }
-        text.push_str(&format!("\n    maps where some succeeded and some did not: {}", self.split_maps.len()));
-        text
     }
 }
 
@@ -238,19 +223,50 @@ pub struct BatchSettings {
     pub seed: u64,
     /// Obstacles per map.
     pub obstacles: usize,
-    /// `sparse|dense`.
-    pub density: String,
+    /// Where the maps came from: `sparse|dense` clutter, or `map-set` files.
+    pub density: MapSource,
     /// `proposed|standard` (proposed when comparing).
-    pub selection: String,
-    /// `hybrid|fuzzy`.
-    pub controller: String,
+    pub selection: SelectionRule,
+    /// `hybrid|fuzzy|dwa`: the controller of the main run.
+    pub controller: ControllerKind,
     /// `paper|hybridnav`: the preset the config was read over.
-    pub preset: String,
+    pub preset: Preset,
     /// Whether both rules ran.
     pub compare: bool,
     /// For a batch over map files: their count and fingerprint (`None`: generated maps).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub map_set: Option<String>,
+}
+
+/// Where a batch's maps came from (the report's `density` key).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MapSource {
+    /// Generated clutter, convergence circles apart.
+    Sparse,
+    /// Generated clutter, only bodies apart.
+    Dense,
+    /// Map files.
+    MapSet,
+}
+
+impl MapSource {
+    /// The source of maps generated at `density`.
+    pub fn generated(density: Density) -> Self {
+        match density {
+            Density::Sparse => MapSource::Sparse,
+            Density::Dense => MapSource::Dense,
+        }
+    }
+
+    /// `"sparse"`, `"dense"` or `"map-set"`.
+    pub fn label(self) -> &'static str {
+        match self {
+            MapSource::Sparse => "sparse",
+            MapSource::Dense => "dense",
+            MapSource::MapSet => "map-set",
+        }
+    }
 }
 
 /// A map of a map set that did not load: the batch went on without it.
@@ -448,80 +464,5 @@ impl StressReport {
             e.wall_ms = 0.0;
         }
         r
-    }
-
-    /// A human summary.
-    pub fn to_text(&self) -> String {
-        let s = &self.summary;
-        let b = &self.batch;
-        let d = |x: &Distribution, unit: &str, k: f64, prec: usize| {
-            format!("median {:.p$} {unit}, p95 {:.p$}, max {:.p$}", x.median * k, x.p95 * k, x.max * k, p = prec)
-        };
-        let mut text = format!(
-            "{} {} maps{}, {} / {} / {}{}{}\n  reached {} ({:.1} %), collisions {}, margin runs {}, timeouts {}, stuck {}\n  path length: {}\n  sim time:    {}\n  min clearance: min {:.4} m, median {:.4}, p95 {:.4}\n  controller step: {}\n  {:.1} episodes/s ({:.2} s wall, {} per rapier world, {} ran alone)",
-            s.maps,
-            b.density,
-            if b.map_set.is_some() { String::new() } else { format!(", {} obstacles", b.obstacles) },
-            b.preset,
-            b.controller,
-            b.selection,
-            self.shard.map_or(String::new(), |sh| format!(", shard {sh}")),
-            b.map_set.as_ref().map_or(String::new(), |m| format!(", map set of {m}")),
-            s.reached,
-            100.0 * s.success_rate,
-            s.collisions,
-            s.margin_runs,
-            s.timeouts,
-            s.stuck,
-            d(&s.path_length_m, "m", 1.0, 4),
-            d(&s.sim_time_s, "s", 1.0, 2),
-            s.min_clearance_m.min,
-            s.min_clearance_m.median,
-            s.min_clearance_m.p95,
-            d(&s.controller_step_ns, "ns", 1.0, 0),
-            self.episodes_per_s,
-            self.wall_time_s,
-            self.world_batch,
-            self.ran_alone,
-        );
-        if let Some(c) = &self.controllers {
-            text.push_str(&c.to_text());
-        }
-        if !self.unloaded.is_empty() {
-            text.push_str(&format!("\n  {} maps did not load (see stderr or `unloaded`)", self.unloaded.len()));
-        }
-        if s.unreachable > 0 {
-            text.push_str(&format!("\n  unreachable {} (no path for the robot's disc)", s.unreachable));
-        }
-        if let Some(p) = &s.planning {
-            text.push_str(&format!(
-                "\n  planning: {}, {:.2} % of episode wall time, {} replans{}",
-                d(&p.per_episode_ms, "ms", 1.0, 3),
-                100.0 * p.share_of_wall_time,
-                p.replans,
-                if p.undecided > 0 {
-                    format!(", {} undecided (budget spent, run reactive)", p.undecided)
-                } else {
-                    String::new()
-                }
-            ));
-        }
-        if let Some(m) = s.barn_metric_mean {
-            let worlds = self.episodes.iter().filter(|e| e.barn_metric.is_some()).count();
-            text.push_str(&format!("\n  BARN metric: mean {m:.4} over {worlds} worlds"));
-        }
-        if let Some(c) = &self.comparison {
-            text.push_str(&format!(
-                "\n  compare: standard/proposed path ratio median {:.4}, mean {:.4}, proposed shorter on {:.1} % of {} paired maps\n           success proposed {:.1} %, standard {:.1} % ({} collisions)",
-                c.ratio_median,
-                c.ratio_mean,
-                100.0 * c.proposed_shorter_share,
-                c.paired_maps,
-                100.0 * c.proposed_success_rate,
-                100.0 * c.standard_success_rate,
-                c.standard_collisions
-            ));
-        }
-        text
     }
 }

@@ -11,11 +11,11 @@
 //! computing it: the solver sees no constraint either way. One difference remains inside
 //! rapier: a cleared pair forgets its contact-recycling base, so after a robot comes back
 //! within reach the two runs may recycle on different steps; that can matter only for a robot
-//! creeping below 0.4 mm a step without turning until it touches. Every stress, BARN and
-//! paper-preset run of the README gave the same results bit for bit, episode by episode.
-//! Measured (README, "Performance"): 11 % fewer instructions a step on sparse maps, 8.5 % on
-//! dense ones and 8 % on the ir-sim scenes; 1.13–1.18× the episodes per second at K = 16,
-//! 1.14–1.16× at K = 64.
+//! creeping below 0.4 mm a step without turning until it touches; the runs of the results
+//! tables in docs/ give the same records with and without skipping, bit for bit. Measured
+//! effect: 1.12–1.18× the episodes per second against computing every pair, as
+//! `hybridnav bench` or criterion's `world_batch/closed_loop_k64_every_pair` measures it
+//! (docs/performance.md).
 
 use crate::math::Real;
 use rapier2d_f64::prelude::{ActiveHooks, ColliderHandle, PairFilterContext, PhysicsHooks, PhysicsWorld, SolverFlags};

@@ -1,13 +1,13 @@
 //! Plants the controller drives: the exact kinematics of eq. (1), or the rapier2d body.
 
 pub mod far_pairs;
-pub mod kinematic;
-pub mod rapier;
-pub mod region;
+mod kinematic;
+mod rapier;
+mod region;
 
 pub use kinematic::KinematicPlant;
-pub use rapier::{BodyReading, RapierPlant, RobotBody, empty_world};
-pub use region::Regions;
+pub use rapier::{BodyReading, ContactState, RapierPlant, RobotBody, empty_world};
+pub use region::{FRAME_MIN, Interior, Regions};
 
 use crate::math::{ParamError, Pose, Real, check_finite, check_positive, check_range};
 use crate::paper::robot::WheelSpeeds;

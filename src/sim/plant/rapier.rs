@@ -43,17 +43,16 @@ pub fn empty_world<'c>(config: impl Into<SimParams<'c>>) -> PhysicsWorld {
     world.integration_parameters.length_unit = config.plant.length_unit;
     // NOTE: no incremental BVH optimisation in the broad phase. A world holds two leaves per
     // map (the robot, its obstacles' compound), so a robot moving every step makes rapier
-    // treat each step as a bulk change and rebuild subtrees every step (6 % of a batched
-    // stress run); a tree of a few dozen leaves needs no optimising. It only finds pairs:
-    // the results are the same.
+    // treat each step as a bulk change and rebuild subtrees every step; a tree of a few
+    // dozen leaves needs no optimising. It only finds pairs: the results are the same.
     world.broad_phase = BroadPhaseBvh::with_optimization_strategy(BvhOptimizationStrategy::None);
     // NOTE: each leaf's fattened box keeps 2.5 mm of slack (a quarter of the 1 cm length unit,
-    // the most rapier's adaptive margin gives) instead of 0.4 mm (4 % of it), so a robot travelling a few
-    // millimetres a step moves its leaf every few steps instead of every step (broad phase
-    // 640 -> 400 instructions a robot-step on the ir-sim scenes). A robot's pair with its
-    // map's compound may appear a few millimetres earlier and vanish later, but it exists
-    // whenever a contact point can (the compound's box holds every obstacle), so the results
-    // are the same (every run of the README compared, bit for bit).
+    // the most rapier's adaptive margin gives) instead of 0.4 mm (4 % of it), so a robot
+    // travelling a few millimetres a step moves its leaf every few steps instead of every
+    // step, and the broad phase refits less. A robot's pair with its map's compound may
+    // appear a few millimetres earlier and vanish later, but it exists whenever a contact
+    // point can (the compound's box holds every obstacle), so the results are the same, bit
+    // for bit.
     world.broad_phase.adaptive_change_detection_margin = true;
     world
 }
@@ -349,8 +348,9 @@ impl RapierPlant {
     }
 
     /// The deepest penetration rapier's soft contacts let through \[m\]: its prediction distance
-    /// (0.2 mm at the default length unit). Measured worst over 400 random drives at the wheel
-    /// limit among random obstacles: 0.11 mm.
+    /// (0.2 mm at the default length unit). Random drives at the wheel limit among random
+    /// obstacles stay within it (the proptest
+    /// `the_plant_never_penetrates_beyond_the_contact_tolerance`).
     pub fn penetration_tolerance(&self) -> Real {
         self.world.integration_parameters.prediction_distance()
     }

@@ -1,0 +1,139 @@
+//! One `stress` invocation's experiment: the batch under its rule (and the `standard` rule
+//! with `compare`), further controllers on the same maps, the report, and the failures to
+//! keep. The command line only parses, reports progress and writes what this returns.
+
+use super::{
+    BatchSettings, ControllerComparison, EpisodeRecord, Shard, StressReport, StressSpec, UnloadedMap, run_batch,
+    run_batch_counted, write_failure,
+};
+use crate::harness::{ControllerKind, RunSettings};
+use crate::paper::action_selection::SelectionRule;
+use crate::scenario::Map;
+use rayon::prelude::*;
+use std::path::Path;
+use std::time::Instant;
+
+/// What a `stress` batch runs.
+#[derive(Debug, Clone, Copy)]
+pub struct BatchPlan<'a> {
+    /// The batch: maps, seeds, settings, shard.
+    pub spec: &'a StressSpec,
+    /// The maps this process runs, with their batch indices.
+    pub maps: &'a [(usize, Map)],
+    /// The rule of the main run (`proposed` when comparing rules).
+    pub rule: SelectionRule,
+    /// Also run the `standard` rule on the same maps (`--compare`).
+    pub compare: bool,
+    /// Further controllers to run on the same maps (`--controllers hybrid,dwa`: `[Dwa]`).
+    pub others: &'a [ControllerKind],
+}
+
+/// A map where another controller succeeded and this one failed: kept under the
+/// controller's name.
+#[derive(Debug, Clone)]
+pub struct SplitFailure {
+    /// The controller that failed.
+    pub controller: ControllerKind,
+    /// Its episode.
+    pub record: EpisodeRecord,
+    /// The map's position in [`BatchPlan::maps`].
+    pub position: usize,
+    /// The settings it ran under.
+    pub settings: RunSettings,
+}
+
+/// What a batch found.
+#[derive(Debug, Clone)]
+pub struct BatchOutcome {
+    /// The `stress --json` report.
+    pub report: StressReport,
+    /// The maps of [`SplitFailure`].
+    pub split_failures: Vec<SplitFailure>,
+}
+
+/// Runs `plan` on the current rayon pool. `label` names each record's map (a map set's file)
+/// before it is summarised; `tick` is called once per episode of the main and compared runs.
+pub fn run_stress(
+    plan: &BatchPlan,
+    batch: BatchSettings,
+    unloaded: Vec<UnloadedMap>,
+    label: &dyn Fn(&mut [EpisodeRecord]),
+    tick: &(dyn Fn() + Sync),
+) -> BatchOutcome {
+    let BatchPlan { spec, maps, rule, .. } = *plan;
+    let started = Instant::now();
+    let (mut episodes, alone) = run_batch_counted(spec, maps, rule, tick);
+    let (mut compare_episodes, compare_alone) =
+        if plan.compare { run_batch_counted(spec, maps, SelectionRule::Standard, tick) } else { (Vec::new(), 0) };
+    label(&mut episodes);
+    label(&mut compare_episodes);
+    let wall = started.elapsed().as_secs_f64();
+    let shard = (spec.shard != Shard::ALL).then_some(spec.shard);
+    let mut report = StressReport::new(batch, shard, episodes, compare_episodes, wall);
+    (report.world_batch, report.ran_alone) = (spec.world_batch_for(maps), alone + compare_alone);
+    report.unloaded = unloaded;
+    let mut split_failures = Vec::new();
+    if !plan.others.is_empty() {
+        let mut runs = vec![(spec.settings.controller, report.episodes.clone())];
+        for &kind in plan.others {
+            let mut other = spec.clone();
+            other.settings.controller = kind;
+            let mut records = run_batch(&other, maps, rule, &|| {});
+            label(&mut records);
+            runs.push((kind, records));
+        }
+        let comparison = ControllerComparison::of(&runs);
+        for (kind, records) in runs.iter().skip(1) {
+            let settings = RunSettings { controller: *kind, ..spec.settings.clone() };
+            // Records come back in index order, like the maps.
+            for (position, r) in records.iter().enumerate() {
+                if comparison.split_maps.contains(&r.index) && r.failed() {
+                    split_failures.push(SplitFailure {
+                        controller: *kind,
+                        record: r.clone(),
+                        position,
+                        settings: settings.clone(),
+                    });
+                }
+            }
+        }
+        report.controllers = Some(comparison);
+    }
+    BatchOutcome { report, split_failures }
+}
+
+/// How many failure files [`write_failures`] wrote.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FailuresWritten {
+    /// Failing maps of the main run (each with a shrunk copy).
+    pub failing: usize,
+    /// Maps where another controller succeeded, under `dir/<controller>/`.
+    pub split: usize,
+}
+
+/// Writes every failing map of `outcome` into `dir` ([`write_failure`]: the map, a shrunk
+/// copy, the config and a replay command), and the split failures under `dir/<controller>/`,
+/// on the current rayon pool. `preset` names the preset the config was read over.
+///
+/// # Errors
+/// The first file that cannot be written.
+pub fn write_failures(
+    dir: &Path,
+    outcome: &BatchOutcome,
+    maps: &[(usize, Map)],
+    settings: &RunSettings,
+    preset: &str,
+) -> std::io::Result<FailuresWritten> {
+    // Both are in index order: the maps as generated, the episodes as sorted by the report.
+    let failing: Vec<_> = maps.iter().zip(&outcome.report.episodes).filter(|(_, e)| e.failed()).collect();
+    let written: Vec<_> = failing
+        .par_iter()
+        .map(|((_, map), record)| write_failure(dir, record, map, settings, preset))
+        .collect::<Result<_, _>>()?;
+    for split in &outcome.split_failures {
+        let sub = dir.join(split.controller.label());
+        std::fs::create_dir_all(&sub)?;
+        write_failure(&sub, &split.record, &maps[split.position].1, &split.settings, preset)?;
+    }
+    Ok(FailuresWritten { failing: written.len(), split: outcome.split_failures.len() })
+}

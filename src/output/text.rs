@@ -1,0 +1,189 @@
+//! The text a person reads of the experiments: the `stress` summary, the controllers'
+//! comparison, the `sweep` table and the ablation ladder (plain and Markdown). The data
+//! structures live in [`crate::experiments`]; this module only renders them.
+
+use crate::experiments::ablation::AblationRow;
+use crate::experiments::stress::{ControllerComparison, Distribution, StressReport};
+use crate::experiments::sweep::SweepReport;
+
+/// The `stress` summary as text.
+pub fn stress_summary(report: &StressReport) -> String {
+    let s = &report.summary;
+    let b = &report.batch;
+    let d = |x: &Distribution, unit: &str, k: f64, prec: usize| {
+        format!("median {:.p$} {unit}, p95 {:.p$}, max {:.p$}", x.median * k, x.p95 * k, x.max * k, p = prec)
+    };
+    let mut text = format!(
+        "{} {} maps{}, {} / {} / {}{}{}\n  reached {} ({:.1} %), collisions {}, margin runs {}, timeouts {}, stuck {}\n  path length: {}\n  sim time:    {}\n  min clearance: min {:.4} m, median {:.4}, p95 {:.4}\n  controller step: {}\n  {:.1} episodes/s ({:.2} s wall, {} per rapier world, {} ran alone)",
+        s.maps,
+        b.density.label(),
+        if b.map_set.is_some() { String::new() } else { format!(", {} obstacles", b.obstacles) },
+        b.preset.label(),
+        b.controller.label(),
+        b.selection.label(),
+        report.shard.map_or(String::new(), |sh| format!(", shard {sh}")),
+        b.map_set.as_ref().map_or(String::new(), |m| format!(", map set of {m}")),
+        s.reached,
+        100.0 * s.success_rate,
+        s.collisions,
+        s.margin_runs,
+        s.timeouts,
+        s.stuck,
+        d(&s.path_length_m, "m", 1.0, 4),
+        d(&s.sim_time_s, "s", 1.0, 2),
+        s.min_clearance_m.min,
+        s.min_clearance_m.median,
+        s.min_clearance_m.p95,
+        d(&s.controller_step_ns, "ns", 1.0, 0),
+        report.episodes_per_s,
+        report.wall_time_s,
+        report.world_batch,
+        report.ran_alone,
+    );
+    if let Some(c) = &report.controllers {
+        text.push_str(&controller_comparison(c));
+    }
+    if !report.unloaded.is_empty() {
+        text.push_str(&format!("\n  {} maps did not load (see stderr or `unloaded`)", report.unloaded.len()));
+    }
+    if s.unreachable > 0 {
+        text.push_str(&format!("\n  unreachable {} (no path for the robot's disc)", s.unreachable));
+    }
+    if let Some(p) = &s.planning {
+        text.push_str(&format!(
+            "\n  planning: {}, {:.2} % of episode wall time, {} replans{}",
+            d(&p.per_episode_ms, "ms", 1.0, 3),
+            100.0 * p.share_of_wall_time,
+            p.replans,
+            if p.undecided > 0 {
+                format!(", {} undecided (budget spent, run reactive)", p.undecided)
+            } else {
+                String::new()
+            }
+        ));
+    }
+    if let Some(m) = s.barn_metric_mean {
+        let worlds = report.episodes.iter().filter(|e| e.barn_metric.is_some()).count();
+        text.push_str(&format!("\n  BARN metric: mean {m:.4} over {worlds} worlds"));
+    }
+    if let Some(c) = &report.comparison {
+        text.push_str(&format!(
+            "\n  compare: standard/proposed path ratio median {:.4}, mean {:.4}, proposed shorter on {:.1} % of {} paired maps\n           success proposed {:.1} %, standard {:.1} % ({} collisions)",
+            c.ratio_median,
+            c.ratio_mean,
+            100.0 * c.proposed_shorter_share,
+            c.paired_maps,
+            100.0 * c.proposed_success_rate,
+            100.0 * c.standard_success_rate,
+            c.standard_collisions
+        ));
+    }
+    text
+}
+
+/// The controllers' comparison as lines of text (`stress --controllers`).
+pub fn controller_comparison(c: &ControllerComparison) -> String {
+    let mut text = String::from("\n  controllers on the same maps:");
+    for (kind, s) in &c.summaries {
+        let name = kind.label();
+        text.push_str(&format!(
+            "\n    {name:<8} reached {:>5.1} %, collisions {}, stuck {}, margin runs {}, path median {:.4} m, step median {:.0} ns",
+            100.0 * s.success_rate,
+            s.collisions,
+            s.stuck,
+            s.margin_runs,
+            s.path_length_m.median,
+            s.controller_step_ns.median
+        ));
+    }
+    text.push_str(&format!("\n    maps where some succeeded and some did not: {}", c.split_maps.len()));
+    text
+}
+
+/// The `sweep` table as text.
+pub fn sweep_table(report: &SweepReport) -> String {
+    let mut text = format!(
+        "{:>10} {:>7} {:>6} {:>9} {:>10} {:>16} {:>12}\n",
+        report.param.label(),
+        "tracker",
+        "maps",
+        "success",
+        "collisions",
+        "track err (med)",
+        "path (med)"
+    );
+    for r in &report.rows {
+        text.push_str(&format!(
+            "{:>10} {:>7} {:>6} {:>8.1}% {:>10} {:>14.2} mm {:>10.4} m\n",
+            r.level,
+            r.tracker.label(),
+            r.maps,
+            100.0 * r.success_rate,
+            r.collisions,
+            1000.0 * r.median_tracking_error_m,
+            r.median_path_length_m
+        ));
+    }
+    for (tracker, level) in &report.first_level_below_95 {
+        match level {
+            Some(l) => {
+                text.push_str(&format!("{}: success below 95 % from {} = {l}\n", tracker.label(), report.param.label()))
+            }
+            None => text.push_str(&format!("{}: success stays at or above 95 % over these levels\n", tracker.label())),
+        }
+    }
+    text
+}
+
+const HEADERS: [&str; 9] = [
+    "row",
+    "reached",
+    "collisions",
+    "stuck",
+    "timeouts",
+    "margin runs",
+    "path median / p95 [m]",
+    "min clearance [m]",
+    "step median [ns]",
+];
+
+/// One row's cells, in the order of [`HEADERS`].
+fn cells(r: &AblationRow) -> [String; 9] {
+    let s = &r.summary;
+    [
+        r.label.clone(),
+        format!("{} ({:.1} %)", s.reached, 100.0 * s.success_rate),
+        s.collisions.to_string(),
+        s.stuck.to_string(),
+        s.timeouts.to_string(),
+        s.margin_runs.to_string(),
+        format!("{:.4} / {:.4}", s.path_length_m.median, s.path_length_m.p95),
+        format!("{:.4}", s.min_clearance_m.min),
+        format!("{:.0}", s.controller_step_ns.median),
+    ]
+}
+
+/// The rows as a Markdown table (what the README shows).
+pub fn ablation_markdown(rows: &[AblationRow]) -> String {
+    let mut text = format!("| {} |\n|{}\n", HEADERS.join(" | "), "---|".repeat(HEADERS.len()));
+    for r in rows {
+        text.push_str(&format!("| {} |\n", cells(r).join(" | ")));
+    }
+    text
+}
+
+/// The rows as an aligned plain-text table.
+pub fn ablation_table(rows: &[AblationRow]) -> String {
+    let table: Vec<[String; 9]> = rows.iter().map(cells).collect();
+    let width = |k: usize| table.iter().map(|c| c[k].chars().count()).chain([HEADERS[k].len()]).max().unwrap_or(0);
+    let widths: Vec<usize> = (0..HEADERS.len()).map(width).collect();
+    let line = |cells: &[String]| {
+        let padded: Vec<String> = cells.iter().zip(&widths).map(|(c, &w)| format!("{c:<w$}")).collect();
+        format!("{}\n", padded.join("  ").trim_end())
+    };
+    let mut text = line(&HEADERS.map(str::to_owned));
+    for c in &table {
+        text.push_str(&line(c));
+    }
+    text
+}
