@@ -135,6 +135,11 @@ impl Config {
 
     /// Parses RON text over the `hybridnav` preset (`origin` names the file in messages) and
     /// validates it.
+    ///
+    /// # Errors
+    /// [`LoadError::Syntax`] with line and column where the RON is malformed or names an
+    /// unknown field (a moved key names its new place); [`LoadError::Config`] naming the field
+    /// when a value is out of range.
     pub fn from_ron_str(text: &str, origin: &str) -> Result<Self, LoadError> {
         Self::from_ron_str_over(text, origin, &Self::default())
     }
@@ -168,11 +173,17 @@ impl Config {
     }
 
     /// Reads and validates a RON config file over the `hybridnav` preset.
+    ///
+    /// # Errors
+    /// As [`Config::from_ron_str`], and [`LoadError::Io`] when the file cannot be read.
     pub fn load(path: &std::path::Path) -> Result<Self, LoadError> {
         Self::load_over(path, &Self::default())
     }
 
     /// Reads and validates a RON config file over `base` (see [`Config::from_ron_str_over`]).
+    ///
+    /// # Errors
+    /// As [`Config::load`].
     pub fn load_over(path: &std::path::Path, base: &Config) -> Result<Self, LoadError> {
         let text = read_text(path)?;
         Self::from_ron_str_over(&text, &path.display().to_string(), base)

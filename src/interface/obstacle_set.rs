@@ -132,12 +132,18 @@ impl ObstacleSet {
     }
 
     /// Rc of obstacle `index` (after the target-inside shrink, when on).
+    ///
+    /// # Panics
+    /// When `index` is not below [`ObstacleSet::len`].
     pub fn convergence_radius(&self, index: usize) -> Real {
         self.convergence_radii[index]
     }
 
     /// The cluster of obstacle `index`: obstacles whose convergence circles overlap, directly or
     /// through others, share one.
+    ///
+    /// # Panics
+    /// When `index` is not below [`ObstacleSet::len`].
     pub fn cluster(&self, index: usize) -> u32 {
         self.clusters[index]
     }

@@ -115,6 +115,11 @@ impl Map {
 
     /// Parses RON text (`origin` names the file in messages) and validates it. A text with
     /// more `radius` keys than [`MAX_OBSTACLES`] is refused before it is parsed.
+    ///
+    /// # Errors
+    /// [`LoadError`] naming `origin`, the line and column where RON gives them, the field path
+    /// (`obstacles[0].radius`) and the problem: malformed RON, an unknown field, a value out of
+    /// range, or an impossible map (start or target inside an obstacle).
     pub fn from_ron_str(text: &str, origin: &str, body_radius: Real) -> Result<Self, LoadError> {
         let count = text.matches("radius").count();
         if count > MAX_OBSTACLES {
@@ -127,6 +132,9 @@ impl Map {
     }
 
     /// Reads and validates a map file.
+    ///
+    /// # Errors
+    /// As [`Map::from_ron_str`], and [`LoadError::Io`] when the file cannot be read.
     pub fn load(path: &Path, body_radius: Real) -> Result<Self, LoadError> {
         let text = read_text(path)?;
         Self::from_ron_str(&text, &path.display().to_string(), body_radius)

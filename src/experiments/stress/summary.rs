@@ -397,6 +397,10 @@ impl StressReport {
     }
 
     /// Combines shard reports into the report of the unsharded batch.
+    ///
+    /// # Errors
+    /// [`MergeError`] when there is nothing to merge, when the reports belong to different
+    /// batches or shard counts, or when a shard is missing or given twice.
     pub fn merge(reports: Vec<StressReport>) -> Result<Self, MergeError> {
         let first = reports.first().ok_or(MergeError::Empty)?.batch.clone();
         if let Some(count) = reports.iter().find_map(|r| r.shard.map(|s| s.count)) {
