@@ -49,6 +49,10 @@ impl Controller for HybridController {
         HybridController::reset(self);
     }
 
+    fn prepare(&mut self, obstacles: &ObstacleSet) {
+        let _ = self.safety_filter_for(obstacles);
+    }
+
     fn boundary_walked(&self) -> Real {
         self.walked + self.following.map_or(0.0, |f| f.walked())
     }
@@ -248,7 +252,9 @@ impl HybridController {
     /// One control step: robot at `pose`, heading for `target` among `obstacles`; `dt` is
     /// the time until the next step (the virtual target advances by it). `obstacles` is the
     /// same set every step of an episode (the avoidance and the watches keep indices and
-    /// clearances of it): [`HybridController::reset`] before another map.
+    /// clearances of it): [`HybridController::reset`] before another map. Allocates nothing,
+    /// but at the first step on a set it was not [`Controller::prepare`]d for, where it builds
+    /// the safety filter's index of the set.
     pub fn step(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) -> ControlOutput {
         self.step_with_heading_trig(pose, pose.heading.sin_cos(), target, obstacles, dt)
     }

@@ -33,11 +33,12 @@ use crate::math::{Pose, Real, Vec2};
 /// ```
 pub trait Controller {
     /// One control step: robot at `pose`, bound for `target`, among `obstacles`; `dt` is the
-    /// time until the next step \[s\]. Must not allocate.
+    /// time until the next step \[s\]. Must not allocate once [`Controller::prepare`]d for
+    /// `obstacles`.
     fn step(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) -> ControlOutput;
 
-    /// [`Controller::step`] with the heading's (sin, cos) at hand: the plant's own
-    /// (a plant's `heading_trig`), which the episode loop shares with the wheel model.
+    /// [`Controller::step`] with the heading's (sin, cos) at hand: the plant's own, which the
+    /// episode loop shares with the wheel model.
     fn step_facing(
         &mut self,
         pose: Pose,
@@ -52,6 +53,14 @@ pub trait Controller {
 
     /// Forgets every state of the last episode.
     fn reset(&mut self);
+
+    /// Per-map setup for `obstacles`, the set every step of the coming episode is handed (the
+    /// episode loop calls it once, after [`Controller::reset`] and before the first step);
+    /// it may allocate. A controller that needs it also does it at its first step on a new
+    /// set, so that a loop of one's own may skip it. Default: nothing.
+    fn prepare(&mut self, obstacles: &ObstacleSet) {
+        let _ = obstacles;
+    }
 
     /// Obstacle boundary walked this episode by an escape that follows it \[m\], which the
     /// episode counts as progress towards the target (0 for controllers without one).

@@ -58,13 +58,15 @@ where
         map: &'a Map,
         params: SimParams<'a>,
         noise_seed: u64,
-        controller: C,
+        mut controller: C,
         dt: Real,
         (pose, heading_trig): (Pose, (Real, Real)),
     ) -> Self {
         let c = params;
         let target = map.target.to_vec();
         let obstacles = ObstacleSet::for_map(map, &c);
+        // Per-map setup before the first, timed, step.
+        controller.prepare(&obstacles);
         let certificate = Certificate::new(&map.obstacles, c.robot.body_radius, c.safety_margin, map.start.position());
         let guidance = Guidance::new(map, &obstacles, c.guide);
         let best = guidance.remaining((pose.position() - target).norm());

@@ -2,17 +2,19 @@
 //! deterministically, failures captured and shrunk, shards merged.
 
 mod batch;
+mod merge;
 mod shard;
 mod shrink;
 pub mod slurm;
 mod summary;
 
 pub use batch::{BatchOutcome, BatchPlan, FailuresWritten, SplitFailure, run_stress, write_failures};
+pub use merge::MergeError;
 pub use shard::{Shard, ShardError};
 pub use shrink::{FailureKind, replay_command, settings_of, shrink, write_failure};
 pub use summary::{
-    BatchSettings, Comparison, ControllerComparison, Distribution, MapSource, MergeError, PlanningCost, StressReport,
-    Summary, UnloadedMap,
+    BatchSettings, Comparison, ControllerComparison, Distribution, MapSource, PlanningCost, StressReport, Summary,
+    UnloadedMap,
 };
 
 use crate::harness::run_shared;
@@ -184,7 +186,9 @@ pub const WORLD_OBSTACLE_BUDGET: usize = 4096;
 /// compounds' trees and their controllers' state no longer fit the core's caches. Measured on
 /// one core, wall time against K = 16: 1000 sparse maps (20 obstacles) 0.92× at K = 32, 0.87×
 /// at 64, 0.92× at 128; 1000 dense maps (30) 0.98×, 0.92×, 0.94×; the 300 BARN worlds (264 on
-/// average) 0.93–1.08× at 32, 1.16× at 64, 1.38× at 128. Sparse and dense maps get 64, BARN's 16.
+/// average) 0.93–1.08× at 32, 1.16× at 64, 1.38× at 128 (re-measure with `stress --jobs 1
+/// --world-batch K` on the same maps; docs/performance.md). Sparse and dense maps get 64,
+/// BARN's 16.
 pub fn default_world_batch<'a>(maps: impl IntoIterator<Item = &'a Map>) -> usize {
     let (count, obstacles) = maps.into_iter().fold((0, 0), |(n, o), map| (n + 1, o + map.obstacles.len()));
     let mean = obstacles.div_ceil(count.max(1)).max(1);
