@@ -50,7 +50,9 @@ impl Controller for HybridController {
     }
 
     fn prepare(&mut self, obstacles: &ObstacleSet) {
-        let _ = self.safety_filter_for(obstacles);
+        if self.safety.as_ref().is_none_or(|(id, _)| *id != obstacles.id()) {
+            self.build_safety_filter(obstacles);
+        }
     }
 
     fn boundary_walked(&self) -> Real {
@@ -174,25 +176,19 @@ impl HybridController {
         self
     }
 
-    /// The CBF filter over `obstacles`, built when the set is new to this controller.
-    fn safety_filter_for(&mut self, obstacles: &ObstacleSet) -> Option<&SafetyFilter> {
+    /// Builds the CBF filter over `obstacles` (when `safety_filter` is on): once a set, at
+    /// [`Controller::prepare`] or the first step on it.
+    #[cold]
+    #[inline(never)]
+    fn build_safety_filter(&mut self, obstacles: &ObstacleSet) {
         let f = &self.extensions.safety_filter;
-        if !f.enabled {
-            return None;
-        }
-        if self.safety.as_ref().is_none_or(|(id, _)| *id != obstacles.id()) {
+        if f.enabled {
             let limits = (f.floor, f.rate, self.filter_lag);
-            let filter = SafetyFilter::new(
-                obstacles.obstacles(),
-                self.body_radius,
-                limits,
-                self.wheel_base,
-                self.wheel_speed_max,
-            );
+            let (rr, wheel_base, top_speed) = (self.body_radius, self.wheel_base, self.wheel_speed_max);
+            let filter = SafetyFilter::new(obstacles.obstacles(), rr, limits, wheel_base, top_speed);
             self.safety = Some((obstacles.id(), filter));
             self.filter_watch = None;
         }
-        self.safety.as_ref().map(|(_, filter)| filter)
     }
 
     /// The attraction controller.
@@ -272,16 +268,19 @@ impl HybridController {
         let heading = Vec2::new(cos, sin);
         self.update_selection(pose.position(), heading, target, obstacles, dt);
         let mut output = self.behave(pose, Some((sin, cos)), target, dt);
-        let actual = self.actuators.map_or((0.0, 0.0), |m| m.actual());
-        let watching = self.watching;
-        if self.safety_filter_for(obstacles).is_some()
-            && let Some((_, filter)) = self.safety.as_ref()
-        {
-            output.wheels = if watching {
-                FilterWatch::apply(&mut self.filter_watch, filter, (pose.position(), heading), output.wheels, actual)
-            } else {
-                filter.apply(pose.position(), heading, output.wheels, actual)
-            };
+        if self.extensions.safety_filter.enabled {
+            if self.safety.as_ref().is_none_or(|(id, _)| *id != obstacles.id()) {
+                self.build_safety_filter(obstacles);
+            }
+            if let Some((_, filter)) = self.safety.as_ref() {
+                let actual = self.actuators.map_or((0.0, 0.0), |m| m.actual());
+                output.wheels = if self.watching {
+                    let at = (pose.position(), heading);
+                    FilterWatch::apply(&mut self.filter_watch, filter, at, output.wheels, actual)
+                } else {
+                    filter.apply(pose.position(), heading, output.wheels, actual)
+                };
+            }
         }
         if let Some(model) = self.actuators.as_mut() {
             model.advance(output.wheels.to_unicycle(self.wheel_base), dt);
