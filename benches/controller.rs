@@ -31,7 +31,7 @@ fn fuzzy(c: &mut Criterion) {
         b.iter(|| {
             i = (i + 1) & 1023;
             let (d, phi) = inputs[i];
-            attraction.inference().evaluate_reference(black_box(d), black_box(phi))
+            hybridnav::reference::sugeno_literal(attraction.inference(), black_box(d), black_box(phi))
         })
     });
     let map = scene(30, 1);

@@ -99,6 +99,10 @@ impl Config {
     }
 
     /// Checks every value the controller relies on; the error names the field.
+    ///
+    /// # Errors
+    /// [`ConfigError`] naming the first field out of range, or two fields that contradict
+    /// each other.
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.robot.validate()?;
         self.fuzzy.validate()?;
@@ -155,6 +159,9 @@ impl Config {
     /// assert_eq!(c.sliding_mode.k2, 3.0);
     /// assert!(!c.extensions.safety_filter.enabled, "the rest stays the paper's");
     /// ```
+    ///
+    /// # Errors
+    /// As [`Config::from_ron_str`], for the text and for the overlaid result.
     pub fn from_ron_str_over(text: &str, origin: &str, base: &Config) -> Result<Self, LoadError> {
         let parsed: Config = parse_ron(text, origin).map_err(name_moved_key)?;
         let invalid = |problem| LoadError::Config { origin: origin.to_owned(), problem };
@@ -275,11 +282,9 @@ impl IndexSetup for Config {
     }
 
     fn convergence_radius(&self, disc: &Obstacle, target: Option<Vec2>) -> Real {
-        let (rr, delta) = (self.robot.body_radius, self.selection.safety_margin);
-        match target {
-            Some(target) => self.extensions.rc_shrink.convergence_radius(disc, rr, delta, target),
-            None => disc.convergence_radius(rr, delta),
-        }
+        // The simulation's rule, so that every index of a map under this config is the one
+        // its episodes run with.
+        SimParams::from(self).convergence_radius(disc, target)
     }
 }
 

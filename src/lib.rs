@@ -9,16 +9,27 @@
 //! ## Quick start
 //!
 //! The controller in a loop of your own: an obstacle index, the controller of the default
-//! preset, one call a control step.
+//! preset, one call a control step; here a unicycle of one's own, driven round the obstacle to
+//! the target.
 //! ```
 //! use hybridnav::prelude::*;
 //! let config = Config::default();
 //! let obstacles = vec![Obstacle { x: 0.30, y: 0.005, radius: 0.02 }];
 //! let set = ObstacleSet::new(&obstacles, &config); // no Map needed
 //! let mut controller = HybridController::new(&config); // the default preset's controller
-//! let out = controller.step(Pose::new(0.0, 0.0, 0.0), Vec2::new(0.6, 0.0), &set, 0.01);
-//! let (right, left) = (out.wheels.right, out.wheels.left);
-//! assert!(right > 0.0 && left > 0.0, "off towards the target");
+//! let (target, dt) = (Vec2::new(0.6, 0.0), 0.01);
+//! let mut pose = Pose::new(0.0, 0.0, 0.0);
+//! for _ in 0..5000 {
+//!     let out = controller.step(pose, target, &set, dt);
+//!     let (right, left) = (out.wheels.right, out.wheels.left);
+//!     let (v, w) = (0.5 * (right + left), (right - left) / config.robot.wheel_base);
+//!     let (sin, cos) = pose.heading.sin_cos();
+//!     pose = Pose::new(pose.x + v * cos * dt, pose.y + v * sin * dt, pose.heading + w * dt);
+//!     if (pose.position() - target).norm() < config.episode.goal_tolerance {
+//!         break;
+//!     }
+//! }
+//! assert!((pose.position() - target).norm() < config.episode.goal_tolerance, "reached");
 //! ```
 //!
 //! Your own controller on the rapier plant, its clearance certified over continuous time:

@@ -5,6 +5,15 @@ use crate::controller::HybridController;
 use crate::interface::ObstacleSet;
 use crate::math::{Real, Vec2};
 use crate::paper::action_selection::{Annoyance, SelectionRule};
+use crate::paper::fuzzy::SugenoInference;
+use crate::paper::robot::WheelSpeeds;
+
+/// The fuzzy controller's (VR, VL) at (d, φ) by eq. (5)–(6) evaluated literally: 35
+/// strengths, each membership with its own `exp`; what [`SugenoInference::evaluate`] gives by
+/// its fast paths.
+pub fn sugeno_literal(inference: &SugenoInference, d: Real, phi: Real) -> WheelSpeeds {
+    inference.evaluate_reference(d, phi)
+}
 
 /// The paper's choice (§3.2) by its literal scan over every obstacle: what
 /// [`ObstacleSet::select_by_rule`] gives through the grid.

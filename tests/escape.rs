@@ -81,7 +81,7 @@ fn a_target_enclosed_by_a_ring_ends_stuck_without_contact() {
     let config = Config::default();
     let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
     let mut controller = HybridController::new(&config);
-    let result = hybridnav::sim::run_with(&enclosed, &settings, &mut controller, |_| {});
+    let result = hybridnav::sim::run_with(&enclosed, settings.sim(), &mut controller, |_| {});
     assert_eq!(result.outcome, Outcome::Stuck, "{result:?}");
     assert_ne!(result.verdict(), Verdict::Collision);
     assert!(result.sim_time_s < 0.75 * config.episode.time_limit, "ended at {} s", result.sim_time_s);
@@ -101,8 +101,8 @@ fn the_escape_state_is_reset_between_episodes_and_works_with_a_sensing_range() {
     let config = Config::default();
     let settings = RunSettings::new(config.clone(), None, ControllerKind::Hybrid);
     let mut controller = HybridController::new(&config);
-    let first = hybridnav::sim::run_with(&trap, &settings, &mut controller, |_| {});
-    let second = hybridnav::sim::run_with(&trap, &settings, &mut controller, |_| {});
+    let first = hybridnav::sim::run_with(&trap, settings.sim(), &mut controller, |_| {});
+    let second = hybridnav::sim::run_with(&trap, settings.sim(), &mut controller, |_| {});
     assert_eq!(first.outcome, Outcome::Reached);
     assert_eq!((first.path_length_m, first.steps), (second.path_length_m, second.steps));
     let mut near_sighted = config;

@@ -116,7 +116,7 @@ fn fast_path_matches_equations_5_and_6_within_1e9() {
             let d = 0.7 * a as f64 / 70.0;
             let phi = -std::f64::consts::FRAC_PI_2 + std::f64::consts::PI * b as f64 / 90.0;
             let fast = fis.evaluate(d, phi);
-            let slow = fis.evaluate_reference(d, phi);
+            let slow = hybridnav::reference::sugeno_literal(&fis, d, phi);
             worst = worst.max((fast.right - slow.right).abs()).max((fast.left - slow.left).abs());
         }
     }
@@ -130,7 +130,7 @@ fn min_t_norm_and_uneven_sets_take_the_general_path() {
     let fis = inference(&config);
     assert!(!fis.uses_fast_path());
     let out = fis.evaluate(0.35, 0.3);
-    let reference = fis.evaluate_reference(0.35, 0.3);
+    let reference = hybridnav::reference::sugeno_literal(&fis, 0.35, 0.3);
     assert!((out.right - reference.right).abs() < 1e-12 && (out.left - reference.left).abs() < 1e-12);
 
     let mut uneven = Config::default();
@@ -138,7 +138,7 @@ fn min_t_norm_and_uneven_sets_take_the_general_path() {
     let fis = inference(&uneven);
     assert!(!fis.uses_fast_path());
     let out = fis.evaluate(0.2, -0.4);
-    let reference = fis.evaluate_reference(0.2, -0.4);
+    let reference = hybridnav::reference::sugeno_literal(&fis, 0.2, -0.4);
     assert!((out.right - reference.right).abs() < 1e-12);
 }
 

@@ -221,8 +221,8 @@ fn the_selection_watch_changes_no_result() {
                 let map = generate(seed, &spec).expect("a map");
                 let mut with = HybridController::new(&config);
                 let mut without = reference::without_watches(HybridController::new(&config));
-                let a = run_with(&map, &settings, &mut with, |_| {});
-                let b = run_with(&map, &settings, &mut without, |_| {});
+                let a = run_with(&map, settings.sim(), &mut with, |_| {});
+                let b = run_with(&map, settings.sim(), &mut without, |_| {});
                 assert_eq!(deterministic(a), deterministic(b), "{density:?} seed {seed}");
                 assert!(without.selection_watch().is_none());
                 watched += usize::from(with.selection_watch().is_some());
@@ -243,8 +243,8 @@ fn the_selection_watch_changes_no_result() {
         assert!(map.obstacles.len() > hybridnav::interface::SCAN_LIMIT, "{}: a small BARN world", path.display());
         let mut with = HybridController::new(&config);
         let mut without = reference::without_watches(HybridController::new(&config));
-        let a = run_with(&map, &settings, &mut with, |_| {});
-        let b = run_with(&map, &settings, &mut without, |_| {});
+        let a = run_with(&map, settings.sim(), &mut with, |_| {});
+        let b = run_with(&map, settings.sim(), &mut without, |_| {});
         assert_eq!(deterministic(a), deterministic(b), "{}", path.display());
         big_watched += usize::from(with.selection_watch().is_some());
     }

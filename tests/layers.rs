@@ -26,12 +26,27 @@ fn layer_of(module: &str) -> Option<usize> {
 }
 
 /// The top-level modules that `code` names after `crate::`, with their line numbers:
-/// `crate::a::…`, and each first segment of a grouped `crate::{a::…, b}`. Comments are
+/// `crate::a::…`, each first segment of a grouped `crate::{a::…, b}`, and `super::…::a` where
+/// the `super`s climb from a module `depth` below the crate root to the root. Comments are
 /// skipped.
-fn crate_imports(code: &str) -> Vec<(usize, String)> {
+fn crate_imports(code: &str, depth: usize) -> Vec<(usize, String)> {
     let mut found = Vec::new();
+    let climb = "super::".repeat(depth);
     for (number, line) in code.lines().enumerate() {
         let line = line.split("//").next().unwrap_or("");
+        for (at, _) in line.match_indices(climb.as_str()) {
+            let before = &line[..at];
+            if before.ends_with(|c: char| c.is_alphanumeric() || c == '_' || c == ':') {
+                continue; // part of a longer chain, or of another path
+            }
+            let rest = &line[at + climb.len()..];
+            let name: String = rest.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+            // Only a top-level module's name: a `super::` inside an inline `mod x { … }` names
+            // an item of the file's own module.
+            if layer_of(&name).is_some() {
+                found.push((number + 1, name));
+            }
+        }
         for (at, _) in line.match_indices("crate::") {
             let before = line[..at].chars().next_back();
             if before.is_some_and(|c| c.is_alphanumeric() || c == '_') {
@@ -91,18 +106,22 @@ fn upward_imports(src: &Path) -> Vec<String> {
             continue;
         }
         let code = std::fs::read_to_string(&file).unwrap();
-        wrong
-            .extend(violations(&top, &code).into_iter().map(|(line, v)| format!("{}:{line}: {v}", relative.display())));
+        // The module's depth below the crate root: `a.rs` and `a/mod.rs` 1, `a/b.rs` 2, …
+        let parts = relative.components().count();
+        let depth = if relative.ends_with("mod.rs") { parts - 1 } else { parts };
+        let found = violations(&top, depth, &code);
+        wrong.extend(found.into_iter().map(|(line, v)| format!("{}:{line}: {v}", relative.display())));
     }
     wrong
 }
 
-/// The imports of module `top`'s file `code` that go against the layers.
-fn violations(top: &str, code: &str) -> Vec<(usize, String)> {
+/// The imports of a file `code` of module `top`, `depth` below the crate root, that go
+/// against the layers.
+fn violations(top: &str, depth: usize, code: &str) -> Vec<(usize, String)> {
     let Some(own) = layer_of(top) else {
         return vec![(0, format!("`{top}` is in no layer: add it to LAYERS"))];
     };
-    crate_imports(code)
+    crate_imports(code, depth)
         .into_iter()
         .filter(|(_, used)| used != top && used != "prelude")
         .filter_map(|(line, used)| match layer_of(&used) {
@@ -153,9 +172,12 @@ fn an_upward_import_is_caught_in_every_form() {
         "fn f(c: &crate::harness::RunSettings) {}",
     ];
     for code in upward {
-        assert_eq!(violations("controller", code).len(), 1, "missed in: {code}");
+        assert_eq!(violations("controller", 2, code).len(), 1, "missed in: {code}");
     }
-    assert_eq!(violations("controller", "use crate::guidance::Guide;").len(), 1, "a sibling");
-    let fine = "use crate::{math::Real, paper::robot::WheelSpeeds};\n// use crate::config::Config;\nuse crate::interface::ObstacleSet;";
-    assert!(violations("controller", fine).is_empty());
+    assert_eq!(violations("controller", 2, "use crate::guidance::Guide;").len(), 1, "a sibling");
+    assert_eq!(violations("controller", 2, "use super::super::config::Config;").len(), 1, "up to the root");
+    assert_eq!(violations("controller", 1, "use super::config::Config;").len(), 1, "from controller/mod.rs");
+    let fine = "use crate::{math::Real, paper::robot::WheelSpeeds};\n// use crate::config::Config;\n\
+                use crate::interface::ObstacleSet;\nuse super::watch::SelectionWatch;";
+    assert!(violations("controller", 2, fine).is_empty());
 }

@@ -5,10 +5,10 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     if let Ok(text) = std::str::from_utf8(data) {
-        let rr = hybridnav::Config::default().robot.body_radius;
-        if let Ok(map) = hybridnav::Map::from_ron_str(text, "fuzz.ron", rr) {
+        let rr = hybridnav::config::Config::default().robot.body_radius;
+        if let Ok(map) = hybridnav::scenario::Map::from_ron_str(text, "fuzz.ron", rr) {
             assert!(map.validate(rr).is_ok());
         }
-        let _ = hybridnav::Config::from_ron_str(text, "fuzz.ron");
+        let _ = hybridnav::config::Config::from_ron_str(text, "fuzz.ron");
     }
 });

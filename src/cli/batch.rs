@@ -5,8 +5,8 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use hybridnav::controller::Tracker;
 use hybridnav::experiments::stress::{
-    BatchPlan, BatchSettings, EpisodeRecord, MapSource, Shard, StressReport, StressSpec, UnloadedMap, run_stress,
-    write_failures,
+    BatchPlan, BatchSettings, EpisodeRecord, MapSource, Shard, StressReport, StressSpec, UnloadedMap, rerun_failures,
+    run_stress, write_failures,
 };
 use hybridnav::experiments::sweep::{SweepParam, run_sweep};
 use hybridnav::harness::ControllerKind;
@@ -374,7 +374,8 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
     }
 
     if let Some(path) = &args.html {
-        let replays = pool.install(|| failure_replays(maps, report, &spec.settings, MAX_REPLAYS));
+        let runs = pool.install(|| rerun_failures(maps, report, &spec.settings, MAX_REPLAYS));
+        let replays = failure_replays(&runs);
         let page = hybridnav::output::html::report_page(report, &stress_summary(report), &replays);
         write_file(path, page.as_bytes())?;
     }
@@ -492,7 +493,7 @@ pub(crate) struct AblateArgs {
     /// Print one JSON object (the rows with their summaries) on stdout.
     #[arg(long)]
     json: bool,
-    /// Print the table as Markdown (what the README shows).
+    /// Print the table as Markdown (what docs/extensions.md shows).
     #[arg(long)]
     markdown: bool,
     #[command(flatten)]

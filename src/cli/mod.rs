@@ -292,24 +292,7 @@ fn bench_command(args: BenchArgs) -> Result<ExitCode> {
     if args.json {
         emit(&format!("{}\n", serde_json::to_string(&b)?))?;
     } else {
-        let mut text = format!(
-            "fuzzy inference     {:8.1} ns\nattraction step     {:8.1} ns\navoidance step      {:8.1} ns\nselection (100)     {:8.1} ns\nselection (100000)  {:8.1} ns\n",
-            b.fuzzy_step_ns, b.attraction_step_ns, b.avoidance_step_ns, b.selection_ns_100, b.selection_ns_100000
-        );
-        for s in &b.scenes {
-            text.push_str(&format!(
-                "{} ({} steps replayed):\n  hybrid step         {:8.1} ns\n  plant step          {:8.2} µs\n  bare rapier         {:8.2} µs   (plant / bare {:.2})\n  certificate step    {:8.1} ns\n  episode             {:8.0} steps/s\n",
-                s.scene, s.steps, s.hybrid_step_ns, s.plant_step_us, s.bare_step_us, s.plant_over_bare, s.certificate_step_ns, s.episode_steps_per_s
-            ));
-        }
-        let w = &b.world_batch;
-        text.push_str(&format!(
-            "world batch ({} sparse maps, {} steps, one core):\n  K = 1               {:8.1} episodes/s   (physics floor share {:.2})\n  K = {:<4}            {:8.1} episodes/s   (physics floor share {:.2})\n  speed-up            {:8.2}×\n  every pair computed {:8.1} episodes/s   (skipping far pairs: {:.2}×)\n  bare rapier         {:8.0} steps/s alone, {:.0} robot-steps/s shared\n",
-            w.maps, w.steps, w.alone_episodes_per_s, w.alone_over_floor, w.world_batch, w.batched_episodes_per_s,
-            w.batched_over_floor, w.speedup, w.batched_every_pair_episodes_per_s, w.skip_far_speedup,
-            w.floor_alone_steps_per_s, w.floor_batched_steps_per_s
-        ));
-        emit(&text)?;
+        emit(&hybridnav::output::text::bench_table(&b))?;
     }
     Ok(ExitCode::SUCCESS)
 }

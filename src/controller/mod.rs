@@ -1,7 +1,4 @@
 //! The shipped hybrid controller (Figure 2): the paper's blocks composed with our extensions,
-//! each behind its switch. One allocation-free call a step.
-
-//! The shipped hybrid controller (Figure 2): the paper's blocks composed with our extensions,
 //! each behind its switch. One allocation-free call a step. The fuzzy controller alone, the
 //! ablation's blind baseline, is [`FuzzyOnly`].
 
@@ -251,6 +248,10 @@ impl HybridController {
     /// clearances of it): [`HybridController::reset`] before another map. Allocates nothing,
     /// but at the first step on a set it was not [`Controller::prepare`]d for, where it builds
     /// the safety filter's index of the set.
+    ///
+    /// # Panics
+    /// When `obstacles` changes within an episode to a set without the obstacle being avoided
+    /// (an index past its end): reset first.
     pub fn step(&mut self, pose: Pose, target: Vec2, obstacles: &ObstacleSet, dt: Real) -> ControlOutput {
         self.step_with_heading_trig(pose, pose.heading.sin_cos(), target, obstacles, dt)
     }

@@ -109,6 +109,9 @@ pub struct SweepReport {
 
 /// Runs the sweep on `maps` (of `spec`'s batch), on the current rayon pool. Every level and
 /// tracker sees the same maps and the same noise seeds.
+///
+/// # Errors
+/// [`crate::error::ConfigError`] when a level makes the configuration invalid.
 pub fn run_sweep(
     spec: &StressSpec,
     maps: &[(usize, crate::scenario::Map)],

@@ -68,9 +68,3 @@ pub fn run_shared<'a>(
     let build = || controller.build(config);
     world_batch::run_shared(config.into(), &build, regions, capacity, next, done)
 }
-
-impl<'a> From<&'a RunSettings> for SimSettings<'a> {
-    fn from(settings: &'a RunSettings) -> Self {
-        settings.sim()
-    }
-}

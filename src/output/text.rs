@@ -3,6 +3,8 @@
 //! structures live in [`crate::experiments`]; this module only renders them.
 
 use crate::experiments::ablation::AblationRow;
+#[cfg(feature = "bench")]
+use crate::experiments::bench::QuickBench;
 use crate::experiments::stress::{ControllerComparison, Distribution, StressReport};
 use crate::experiments::sweep::SweepReport;
 
@@ -163,7 +165,7 @@ fn cells(r: &AblationRow) -> [String; 9] {
     ]
 }
 
-/// The rows as a Markdown table (what the README shows).
+/// The rows as a Markdown table (what docs/extensions.md shows).
 pub fn ablation_markdown(rows: &[AblationRow]) -> String {
     let mut text = format!("| {} |\n|{}\n", HEADERS.join(" | "), "---|".repeat(HEADERS.len()));
     for r in rows {
@@ -185,5 +187,28 @@ pub fn ablation_table(rows: &[AblationRow]) -> String {
     for c in &table {
         text.push_str(&line(c));
     }
+    text
+}
+
+/// `hybridnav bench`'s figures as text.
+#[cfg(feature = "bench")]
+pub fn bench_table(b: &QuickBench) -> String {
+    let mut text = format!(
+        "fuzzy inference     {:8.1} ns\nattraction step     {:8.1} ns\navoidance step      {:8.1} ns\nselection (100)     {:8.1} ns\nselection (100000)  {:8.1} ns\n",
+        b.fuzzy_step_ns, b.attraction_step_ns, b.avoidance_step_ns, b.selection_ns_100, b.selection_ns_100000
+    );
+    for s in &b.scenes {
+        text.push_str(&format!(
+            "{} ({} steps replayed):\n  hybrid step         {:8.1} ns\n  plant step          {:8.2} µs\n  bare rapier         {:8.2} µs   (plant / bare {:.2})\n  certificate step    {:8.1} ns\n  episode             {:8.0} steps/s\n",
+            s.scene, s.steps, s.hybrid_step_ns, s.plant_step_us, s.bare_step_us, s.plant_over_bare, s.certificate_step_ns, s.episode_steps_per_s
+        ));
+    }
+    let w = &b.world_batch;
+    text.push_str(&format!(
+        "world batch ({} sparse maps, {} steps, one core):\n  K = 1               {:8.1} episodes/s   (physics floor share {:.2})\n  K = {:<4}            {:8.1} episodes/s   (physics floor share {:.2})\n  speed-up            {:8.2}×\n  every pair computed {:8.1} episodes/s   (skipping far pairs: {:.2}×)\n  bare rapier         {:8.0} steps/s alone, {:.0} robot-steps/s shared\n",
+        w.maps, w.steps, w.alone_episodes_per_s, w.alone_over_floor, w.world_batch, w.batched_episodes_per_s,
+        w.batched_over_floor, w.speedup, w.batched_every_pair_episodes_per_s, w.skip_far_speedup,
+        w.floor_alone_steps_per_s, w.floor_batched_steps_per_s
+    ));
     text
 }

@@ -106,6 +106,9 @@ impl ClutterSpec {
 
 /// Generates the map of `seed`: start near (0.1, 0.1)·side with a random heading, target near
 /// (0.9, 0.9)·side, obstacles placed by rejection sampling under the density's rule.
+///
+/// # Errors
+/// [`CrowdedError`] when the area cannot hold the obstacles under the density's rule.
 pub fn generate(seed: u64, spec: &ClutterSpec) -> Result<Map, CrowdedError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let s = spec.side;

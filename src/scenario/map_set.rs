@@ -50,6 +50,10 @@ impl MapSet {
     /// with `*`, `?` or `[` is a glob, its matches sorted; anything else is taken as a file
     /// (a missing one is reported when it is loaded, with the rest of the batch). A directory
     /// or glob that yields nothing is an error.
+    ///
+    /// # Errors
+    /// [`MapSetError`] naming the argument: a directory or glob that cannot be listed, or that
+    /// holds no map file.
     pub fn expand(args: &[PathBuf]) -> Result<Self, MapSetError> {
         let mut files = Vec::new();
         for arg in args {

@@ -51,7 +51,7 @@ where
     C: DerefMut,
     C::Target: Controller,
 {
-    /// A run of `map` under `config` from the plant's first pose `pose` and heading (sin, cos)
+    /// A run of `map` under `params` from the plant's first pose `pose` and heading (sin, cos)
     /// `heading_trig` ([`Plant::heading_trig`]), with a plant step of `dt` and disturbance
     /// noise from `noise_seed`; plans first under guidance.
     pub fn new(

@@ -21,7 +21,7 @@ pub struct SimParams<'a> {
     pub episode: &'a EpisodeParams,
     /// Disturbances and model mismatch.
     pub disturbance: &'a DisturbanceParams,
-    /// The certificate's safety margin δ \[m\] (SPEC §8).
+    /// The certificate's safety margin δ \[m\] (SPEC §6).
     pub safety_margin: Real,
     /// The obstacle index the controller is handed.
     pub index: IndexParams,

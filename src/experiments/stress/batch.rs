@@ -4,11 +4,13 @@
 
 use super::{
     BatchSettings, ControllerComparison, EpisodeRecord, Shard, StressReport, StressSpec, UnloadedMap, run_batch,
-    run_batch_counted, write_failure,
+    run_batch_counted, settings_of, write_failure,
 };
-use crate::harness::{ControllerKind, RunSettings};
+use crate::guidance::{Polyline, planned_line};
+use crate::harness::{ControllerKind, RunSettings, run_map};
 use crate::paper::action_selection::SelectionRule;
 use crate::scenario::Map;
+use crate::sim::{EpisodeResult, StepRecord};
 use rayon::prelude::*;
 use std::path::Path;
 use std::time::Instant;
@@ -136,4 +138,43 @@ pub fn write_failures(
         write_failure(&sub, &split.record, &maps[split.position].1, &split.settings, preset)?;
     }
     Ok(FailuresWritten { failing: written.len(), split: outcome.split_failures.len() })
+}
+
+/// A failing episode run again (the same map, settings and noise seed: the same run) with its
+/// steps kept, and the path guidance planned first, for a replay.
+#[derive(Debug, Clone)]
+pub struct FailureRun<'a> {
+    /// The batch's record of it.
+    pub record: EpisodeRecord,
+    /// Its map.
+    pub map: &'a Map,
+    /// The settings it ran under (its noise seed applied).
+    pub settings: RunSettings,
+    /// The run again.
+    pub result: EpisodeResult,
+    /// Every step of it.
+    pub steps: Vec<StepRecord>,
+    /// The polyline guidance followed first (`None` without guidance or a plan).
+    pub planned: Option<Polyline>,
+}
+
+/// The first `max` failing episodes of `report` (in index order) run again on the current
+/// rayon pool, for replays.
+pub fn rerun_failures<'a>(
+    maps: &'a [(usize, Map)],
+    report: &StressReport,
+    settings: &RunSettings,
+    max: usize,
+) -> Vec<FailureRun<'a>> {
+    let failing: Vec<_> = maps.iter().zip(&report.episodes).filter(|(_, e)| e.failed()).take(max).collect();
+    failing
+        .par_iter()
+        .map(|((_, map), record)| {
+            let settings = settings_of(record, settings);
+            let mut steps = Vec::new();
+            let result = run_map(map, &settings, |r| steps.push(*r));
+            let planned = planned_line(map, &settings.config);
+            FailureRun { record: (*record).clone(), map, settings, result, steps, planned }
+        })
+        .collect()
 }

@@ -8,7 +8,9 @@ mod shrink;
 pub mod slurm;
 mod summary;
 
-pub use batch::{BatchOutcome, BatchPlan, FailuresWritten, SplitFailure, run_stress, write_failures};
+pub use batch::{
+    BatchOutcome, BatchPlan, FailureRun, FailuresWritten, SplitFailure, rerun_failures, run_stress, write_failures,
+};
 pub use merge::MergeError;
 pub use shard::{Shard, ShardError};
 pub use shrink::{FailureKind, replay_command, settings_of, shrink, write_failure};

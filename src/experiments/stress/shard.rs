@@ -46,6 +46,9 @@ impl Shard {
     }
 
     /// Parses `I/N`.
+    ///
+    /// # Errors
+    /// [`ShardError`] when the text is not `I/N` with I < N.
     pub fn parse(text: &str) -> Result<Self, ShardError> {
         let bad = || ShardError::Malformed(text.to_owned());
         let (i, n) = text.split_once('/').ok_or_else(bad)?;

@@ -84,6 +84,9 @@ fn header(record: &EpisodeRecord, what: &str, replay: &str, preset: &str) -> Str
 /// both ran with. Each map's header holds the exact replay command. `batch` is the batch's
 /// settings (the map's noise seed is applied here, and shrinking uses the same settings);
 /// `preset` names the preset the config was read over. Returns the two map paths.
+///
+/// # Errors
+/// The first file that cannot be written.
 pub fn write_failure(
     dir: &Path,
     record: &EpisodeRecord,

@@ -14,6 +14,9 @@ fn quote(word: &str) -> String {
 /// job runs after every task has ended (`afterany`), so a shard that failed three times is
 /// named by `merge` ("shards … of N are missing") instead of the merge never running.
 /// `WAIT=1 bash script` waits for the merge and returns its exit status.
+///
+/// # Panics
+/// When `shards` is 0.
 pub fn script(exe: &str, args: &[String], shards: usize, results: &str) -> String {
     let stress: Vec<String> = args.iter().map(|a| quote(a)).collect();
     let exe = quote(exe);

@@ -3,9 +3,7 @@
 //! no network request.
 
 use crate::config::Config;
-use crate::experiments::stress::{EpisodeRecord, StressReport, settings_of};
-use crate::guidance::planned_line;
-use crate::harness::{RunSettings, run_map};
+use crate::experiments::stress::{FailureRun, StressReport};
 use crate::interface::ObstacleSet;
 use crate::math::{Real, Vec2};
 use crate::scenario::Map;
@@ -176,27 +174,17 @@ pub fn report_page(report: &StressReport, text: &str, failures: &BTreeMap<usize,
     )
 }
 
-/// Replays of the first `max` failing episodes of `report` (in index order), each run again
-/// on its map with the batch's `settings` and its own noise seed (the same run) with its
-/// steps kept; on the current rayon pool.
-pub fn failure_replays(
-    maps: &[(usize, Map)],
-    report: &StressReport,
-    settings: &RunSettings,
-    max: usize,
-) -> BTreeMap<usize, ReplayData> {
-    use rayon::prelude::*;
-    let failing: Vec<_> = maps.iter().zip(&report.episodes).filter(|(_, e)| e.failed()).take(max).collect();
-    failing.par_iter().map(|((_, map), record)| (record.index, failure_replay(map, record, settings))).collect()
-}
-
-/// A failing episode run again as a replay.
-fn failure_replay(map: &Map, record: &EpisodeRecord, batch: &RunSettings) -> ReplayData {
-    let settings = settings_of(record, batch);
-    let mut steps = Vec::new();
-    let result = run_map(map, &settings, |r| steps.push(*r));
-    let name = record.map.clone().unwrap_or_else(|| format!("map {} (seed {})", record.index, record.seed));
-    let title = format!("{name}: {}, {}", result.outcome.label(), result.certificate.verdict.label());
-    let planned = planned_line(map, &settings.config);
-    ReplayData::new(&title, map, &settings.config, &result, &steps, planned.as_ref().map(|l| l.points()))
+/// The replays of failing episodes run again with their steps kept
+/// ([`crate::experiments::stress::rerun_failures`]), by batch index.
+pub fn failure_replays(runs: &[FailureRun]) -> BTreeMap<usize, ReplayData> {
+    runs.iter()
+        .map(|run| {
+            let r = &run.record;
+            let name = r.map.clone().unwrap_or_else(|| format!("map {} (seed {})", r.index, r.seed));
+            let title = format!("{name}: {}, {}", run.result.outcome.label(), run.result.certificate.verdict.label());
+            let planned = run.planned.as_ref().map(|l| l.points());
+            let config = &run.settings.config;
+            (r.index, ReplayData::new(&title, run.map, config, &run.result, &run.steps, planned))
+        })
+        .collect()
 }

@@ -130,8 +130,9 @@ impl SugenoInference {
 
 impl SugenoInference {
     /// eq. (5)–(6) evaluated literally: 35 strengths, each membership with its own `exp`.
-    /// The reference that [`SugenoInference::evaluate`] is checked against.
-    pub fn evaluate_reference(&self, d: Real, phi: Real) -> WheelSpeeds {
+    /// The reference that [`SugenoInference::evaluate`] is checked against
+    /// (`hybridnav::reference::sugeno_literal`).
+    pub(crate) fn evaluate_reference(&self, d: Real, phi: Real) -> WheelSpeeds {
         use super::membership::gaussian;
         let (mut num_r, mut num_l, mut den) = (0.0, 0.0, 0.0);
         for i in 0..DISTANCE_SETS {
