@@ -105,17 +105,16 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
         t.finish().with_context(|| format!("{}: cannot write", path.display()))?;
     }
     let label = map_label(&map, &args.map);
-    let report = RunReport::new(
-        &label,
-        args.config.preset_label(),
-        c.selection.rule.label(),
-        settings.controller.label(),
-        &result,
-    );
+    let report = RunReport::new(&label, args.config.preset(), c.selection.rule, settings.controller, &result);
     let planned = keep_records.then(|| hybridnav::guidance::planned_line(&map, c)).flatten();
     let planned = planned.as_ref().map(|l| l.points());
-    let title =
-        format!("{label}: {} / {} — {}, {}", report.controller, report.selection, report.outcome, report.verdict);
+    let title = format!(
+        "{label}: {} / {} — {}, {}",
+        report.controller.label(),
+        report.selection.label(),
+        report.outcome.label(),
+        report.verdict.label()
+    );
     let (rr, delta) = (c.robot.body_radius, c.selection.safety_margin);
     if let Some(path) = &args.plot {
         let svg = hybridnav::output::plot::plot_run(&map, &records, planned, rr, delta, &title)?;
@@ -146,45 +145,12 @@ pub(crate) fn check_command(args: CheckArgs) -> Result<ExitCode> {
     let config = args.config.load()?;
     let map = Map::load(&args.map, config.robot.body_radius)?;
     let label = map_label(&map, &args.map);
-    let (rr, delta) = (config.robot.body_radius, config.selection.safety_margin);
-    let centres: Vec<_> = map.obstacles.iter().map(|o| o.centre()).collect();
-    let radii: Vec<f64> = map.obstacles.iter().map(|o| o.convergence_radius(rr, delta)).collect();
-    let clusters = hybridnav::interface::overlap_components(&centres, &radii);
-    let mut sizes = std::collections::BTreeMap::<u32, usize>::new();
-    for c in &clusters {
-        *sizes.entry(*c).or_default() += 1;
-    }
-    let clustered: usize = sizes.values().filter(|&&n| n > 1).sum();
-    let target = map.target.to_vec();
-    let target_inside = map.obstacles.iter().zip(&radii).filter(|(o, rc)| (target - o.centre()).norm() < **rc).count();
-    emit(&format!(
-        "{label}: ok, {} obstacles; {clustered} in {} clusters of overlapping convergence circles; target inside {target_inside} convergence circles\n",
-        map.obstacles.len(),
-        sizes.values().filter(|&&n| n > 1).count(),
-    ))?;
-    // Reachability for the robot's disc, whatever the guidance mode: the tangent graph's answer.
-    match hybridnav::guidance::shortest_path(&map, &config) {
-        Ok((plan, _)) => {
-            emit(&format!(
-                "{label}: reachable, shortest path {:.4} m for the robot's disc with clearance δ\n",
-                plan.length
-            ))?;
-            Ok(ExitCode::SUCCESS)
-        }
-        Err(hybridnav::guidance::NoPlan::Unreachable) => {
-            emit(&format!(
-                "{label}: unreachable: no path from start to target for a disc of radius {rr} m with clearance {delta} m\n"
-            ))?;
-            Ok(ExitCode::from(1))
-        }
-        Err(hybridnav::guidance::NoPlan::Budget) => {
-            emit(&format!(
-                "{label}: reachability undecided: the planner spent its budget of {} work units (guidance.budget)\n",
-                config.guidance.budget
-            ))?;
-            Ok(ExitCode::SUCCESS)
-        }
-    }
+    let check = hybridnav::experiments::check::MapCheck::of(&map, &config);
+    emit(&hybridnav::output::text::map_check(&label, &check, &config))?;
+    Ok(match check.reachability {
+        hybridnav::experiments::check::Reachability::Unreachable => ExitCode::from(1),
+        _ => ExitCode::SUCCESS,
+    })
 }
 
 pub(crate) fn surface_command(args: SurfaceArgs) -> Result<ExitCode> {

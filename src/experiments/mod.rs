@@ -4,6 +4,7 @@
 pub mod ablation;
 #[cfg(feature = "bench")]
 pub mod bench;
+pub mod check;
 pub mod stress;
 pub mod surface;
 pub mod sweep;

@@ -1,6 +1,9 @@
 //! What a run reports: the JSON object of `hybridnav run --json` and the human summary.
 
-use crate::sim::EpisodeResult;
+use crate::config::Preset;
+use crate::harness::ControllerKind;
+use crate::paper::action_selection::SelectionRule;
+use crate::sim::{EpisodeResult, Outcome, Verdict};
 use serde::Serialize;
 
 /// The `--json` object of one run (keys are part of the CLI contract).
@@ -9,15 +12,15 @@ pub struct RunReport<'a> {
     /// Map name.
     pub map: &'a str,
     /// `reached|collision|timeout|stuck|unreachable`.
-    pub outcome: &'static str,
+    pub outcome: Outcome,
     /// `clear|margin|collision`.
-    pub verdict: &'static str,
+    pub verdict: Verdict,
     /// `proposed|standard`.
-    pub selection: &'static str,
-    /// `hybrid|fuzzy`.
-    pub controller: &'static str,
+    pub selection: SelectionRule,
+    /// `hybrid|fuzzy|dwa`.
+    pub controller: ControllerKind,
     /// `paper|hybridnav`: the preset the config was read over.
-    pub preset: &'static str,
+    pub preset: Preset,
     /// Simulated time \[s\].
     pub sim_time_s: f64,
     /// Control steps.
@@ -69,16 +72,16 @@ impl<'a> RunReport<'a> {
     /// The report of `result` on map `map`.
     pub fn new(
         map: &'a str,
-        preset: &'static str,
-        selection: &'static str,
-        controller: &'static str,
+        preset: Preset,
+        selection: SelectionRule,
+        controller: ControllerKind,
         result: &EpisodeResult,
     ) -> Self {
         let c = &result.certificate;
         Self {
             map,
-            outcome: result.outcome.label(),
-            verdict: c.verdict.label(),
+            outcome: result.outcome,
+            verdict: c.verdict,
             selection,
             controller,
             preset,
@@ -115,16 +118,16 @@ impl<'a> RunReport<'a> {
         let mut text = format!(
             "{}: {} ({}), verdict {}\n  {} / {} / {}: {:.2} s, {} steps, path {:.4} m, final distance {:.4} m\n  min clearance {:.4} m at {:.2} s, {} margin steps, {} avoidance activations, {} mode switches\n  controller step {:.0} ns",
             self.map,
-            self.outcome,
+            self.outcome.label(),
             match self.outcome {
-                "reached" => "target reached",
-                "unreachable" => "no path for the robot's disc",
+                Outcome::Reached => "target reached",
+                Outcome::Unreachable => "no path for the robot's disc",
                 _ => "target not reached",
             },
-            self.verdict,
-            self.preset,
-            self.controller,
-            self.selection,
+            self.verdict.label(),
+            self.preset.label(),
+            self.controller.label(),
+            self.selection.label(),
             self.sim_time_s,
             self.steps,
             self.path_length_m,

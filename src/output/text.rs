@@ -2,9 +2,11 @@
 //! comparison, the `sweep` table and the ablation ladder (plain and Markdown). The data
 //! structures live in [`crate::experiments`]; this module only renders them.
 
+use crate::config::Config;
 use crate::experiments::ablation::AblationRow;
 #[cfg(feature = "bench")]
 use crate::experiments::bench::QuickBench;
+use crate::experiments::check::{MapCheck, Reachability};
 use crate::experiments::stress::{ControllerComparison, Distribution, StressReport};
 use crate::experiments::sweep::SweepReport;
 
@@ -210,5 +212,27 @@ pub fn bench_table(b: &QuickBench) -> String {
         w.batched_over_floor, w.speedup, w.batched_every_pair_episodes_per_s, w.skip_far_speedup,
         w.floor_alone_steps_per_s, w.floor_batched_steps_per_s
     ));
+    text
+}
+
+/// `check`'s two lines on map `label` under `config`.
+pub fn map_check(label: &str, check: &MapCheck, config: &Config) -> String {
+    let (rr, delta) = (config.robot.body_radius, config.selection.safety_margin);
+    let mut text = format!(
+        "{label}: ok, {} obstacles; {} in {} clusters of overlapping convergence circles; target inside {} convergence circles\n",
+        check.obstacles, check.clustered, check.clusters, check.target_inside,
+    );
+    text.push_str(&match check.reachability {
+        Reachability::Reachable(length) => {
+            format!("{label}: reachable, shortest path {length:.4} m for the robot's disc with clearance δ\n")
+        }
+        Reachability::Unreachable => format!(
+            "{label}: unreachable: no path from start to target for a disc of radius {rr} m with clearance {delta} m\n"
+        ),
+        Reachability::Undecided => format!(
+            "{label}: reachability undecided: the planner spent its budget of {} work units (guidance.budget)\n",
+            config.guidance.budget
+        ),
+    });
     text
 }
