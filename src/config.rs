@@ -282,9 +282,8 @@ impl IndexSetup for Config {
     }
 
     fn convergence_radius(&self, disc: &Obstacle, target: Option<Vec2>) -> Real {
-        // The simulation's rule, so that every index of a map under this config is the one
-        // its episodes run with.
-        SimParams::from(self).convergence_radius(disc, target)
+        let (rr, delta) = (self.robot.body_radius, self.selection.safety_margin);
+        self.extensions.rc_shrink.convergence_radius(disc, rr, delta, target)
     }
 }
 

@@ -47,9 +47,7 @@ impl Controller for HybridController {
     }
 
     fn prepare(&mut self, obstacles: &ObstacleSet) {
-        if self.safety.as_ref().is_none_or(|(id, _)| *id != obstacles.id()) {
-            self.build_safety_filter(obstacles);
-        }
+        self.ensure_safety_filter(obstacles);
     }
 
     fn boundary_walked(&self) -> Real {
@@ -112,7 +110,7 @@ pub struct HybridController {
     /// τ the safety filter accounts for \[s\].
     filter_lag: Real,
     /// The CBF speed limit over the obstacle set of this id, when `safety_filter` is on:
-    /// built at the first step on a set (one allocation an episode, not a step).
+    /// built once a set, by [`Controller::prepare`] or the first step on it.
     safety: Option<(u64, SafetyFilter)>,
     avoidance: Option<Avoidance>,
     latch: ClusterLatch,
@@ -171,6 +169,14 @@ impl HybridController {
     pub(crate) fn without_watches(mut self) -> Self {
         self.watching = false;
         self
+    }
+
+    /// The CBF filter over `obstacles` built, unless it is already (or the filter is off).
+    #[inline]
+    fn ensure_safety_filter(&mut self, obstacles: &ObstacleSet) {
+        if self.safety.as_ref().is_none_or(|(id, _)| *id != obstacles.id()) {
+            self.build_safety_filter(obstacles);
+        }
     }
 
     /// Builds the CBF filter over `obstacles` (when `safety_filter` is on): once a set, at
@@ -270,9 +276,7 @@ impl HybridController {
         self.update_selection(pose.position(), heading, target, obstacles, dt);
         let mut output = self.behave(pose, Some((sin, cos)), target, dt);
         if self.extensions.safety_filter.enabled {
-            if self.safety.as_ref().is_none_or(|(id, _)| *id != obstacles.id()) {
-                self.build_safety_filter(obstacles);
-            }
+            self.ensure_safety_filter(obstacles);
             if let Some((_, filter)) = self.safety.as_ref() {
                 let actual = self.actuators.map_or((0.0, 0.0), |m| m.actual());
                 output.wheels = if self.watching {

@@ -33,9 +33,17 @@ impl RcShrink {
         check_non_negative("extensions.rc_shrink.min_gap", self.min_gap)
     }
 
-    /// Rc = Rr + Ro + δ for `disc`, shrunk as above when on and `target` lies inside it.
-    pub fn convergence_radius(&self, disc: &Obstacle, body_radius: Real, safety_margin: Real, target: Vec2) -> Real {
+    /// Rc = Rr + Ro + δ for `disc`, shrunk as above when on and `target` lies inside it
+    /// (`None`: no target known, no shrink).
+    pub fn convergence_radius(
+        &self,
+        disc: &Obstacle,
+        body_radius: Real,
+        safety_margin: Real,
+        target: Option<Vec2>,
+    ) -> Real {
         let rc = disc.convergence_radius(body_radius, safety_margin);
+        let Some(target) = target else { return rc };
         let contact = body_radius + disc.radius;
         let to_target = (target - disc.centre()).norm();
         if self.enabled && to_target < rc { (0.5 * (to_target + contact)).max(contact + self.min_gap) } else { rc }

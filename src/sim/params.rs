@@ -50,11 +50,6 @@ impl IndexSetup for SimParams<'_> {
     }
 
     fn convergence_radius(&self, disc: &Obstacle, target: Option<Vec2>) -> Real {
-        match target {
-            Some(target) => {
-                self.rc_shrink.convergence_radius(disc, self.index.body_radius, self.index.safety_margin, target)
-            }
-            None => disc.convergence_radius(self.index.body_radius, self.index.safety_margin),
-        }
+        self.rc_shrink.convergence_radius(disc, self.index.body_radius, self.index.safety_margin, target)
     }
 }

@@ -126,18 +126,23 @@ pub fn write_failures(
     settings: &RunSettings,
     preset: &str,
 ) -> std::io::Result<FailuresWritten> {
-    // Both are in index order: the maps as generated, the episodes as sorted by the report.
-    let failing: Vec<_> = maps.iter().zip(&outcome.report.episodes).filter(|(_, e)| e.failed()).collect();
-    let written: Vec<_> = failing
-        .par_iter()
-        .map(|((_, map), record)| write_failure(dir, record, map, settings, preset))
-        .collect::<Result<_, _>>()?;
+    let failing: Vec<_> = failing(maps, &outcome.report).collect();
+    failing.par_iter().try_for_each(|(map, record)| write_failure(dir, record, map, settings, preset).map(drop))?;
     for split in &outcome.split_failures {
         let sub = dir.join(split.controller.label());
         std::fs::create_dir_all(&sub)?;
         write_failure(&sub, &split.record, &maps[split.position].1, &split.settings, preset)?;
     }
-    Ok(FailuresWritten { failing: written.len(), split: outcome.split_failures.len() })
+    Ok(FailuresWritten { failing: failing.len(), split: outcome.split_failures.len() })
+}
+
+/// The failing episodes of `report` with their maps, in index order (both are: the maps as
+/// given, the episodes as sorted by the report).
+fn failing<'m, 'r>(
+    maps: &'m [(usize, Map)],
+    report: &'r StressReport,
+) -> impl Iterator<Item = (&'m Map, &'r EpisodeRecord)> {
+    maps.iter().map(|(_, map)| map).zip(&report.episodes).filter(|(_, e)| e.failed())
 }
 
 /// A failing episode run again (the same map, settings and noise seed: the same run) with its
@@ -166,15 +171,15 @@ pub fn rerun_failures<'a>(
     settings: &RunSettings,
     max: usize,
 ) -> Vec<FailureRun<'a>> {
-    let failing: Vec<_> = maps.iter().zip(&report.episodes).filter(|(_, e)| e.failed()).take(max).collect();
+    let failing: Vec<_> = failing(maps, report).take(max).collect();
     failing
         .par_iter()
-        .map(|((_, map), record)| {
+        .map(|&(map, record)| {
             let settings = settings_of(record, settings);
             let mut steps = Vec::new();
             let result = run_map(map, &settings, |r| steps.push(*r));
             let planned = planned_line(map, &settings.config);
-            FailureRun { record: (*record).clone(), map, settings, result, steps, planned }
+            FailureRun { record: record.clone(), map, settings, result, steps, planned }
         })
         .collect()
 }

@@ -30,8 +30,7 @@ pub struct Regions {
 
 /// The square a map needs: its obstacles' bounding box with the start's reach, as
 /// (centre, side) in map coordinates.
-fn footprint<'c>(start: Vec2, obstacles: &[Obstacle], config: impl Into<SimParams<'c>>) -> (Vec2, Real) {
-    let config: SimParams = config.into();
+fn footprint(start: Vec2, obstacles: &[Obstacle], config: &SimParams) -> (Vec2, Real) {
     let reach = 2.0 * config.robot.wheel_speed_max * config.episode.time_limit + 1.0;
     let (mut lo, mut hi) = (start - Vec2::repeat(reach), start + Vec2::repeat(reach));
     for o in obstacles {
@@ -51,7 +50,7 @@ impl Regions {
         let config: SimParams = config.into();
         // NOTE: 2 m more than the footprint: offsets are rounded to whole metres, so a map
         // keeps at least half a metre from its region's edge.
-        let need = maps.into_iter().map(|(s, o)| footprint(s, o, config).1).fold(1.0, Real::max) + 2.0;
+        let need = maps.into_iter().map(|(s, o)| footprint(s, o, &config).1).fold(1.0, Real::max) + 2.0;
         let side = (need.ceil() as u64).checked_next_power_of_two().map_or(FRAME_MIN, |s| s as Real).min(FRAME_MIN);
         Self { side, per_row: (FRAME_MIN / side) as usize }
     }
@@ -71,7 +70,7 @@ impl Regions {
         config: impl Into<SimParams<'c>>,
     ) -> Vec2 {
         let config: SimParams = config.into();
-        let (centre, _) = footprint(start, obstacles, config);
+        let (centre, _) = footprint(start, obstacles, &config);
         (self.corner(slot) + Vec2::repeat(0.5 * self.side) - centre).map(Real::round)
     }
 
