@@ -74,6 +74,15 @@ pub enum LoadError {
         /// The OS error.
         error: std::io::Error,
     },
+    /// Not a regular file (a FIFO, a device, a directory, a socket): refused before it is
+    /// opened, since reading one may block forever or never end.
+    #[error("{path}: not a regular file ({kind})")]
+    NotRegular {
+        /// The file.
+        path: String,
+        /// What it is instead.
+        kind: &'static str,
+    },
     /// A file larger than the tool reads.
     #[error("{path}: {bytes} bytes: files over {max} bytes are not read")]
     TooLarge {
@@ -124,6 +133,7 @@ pub fn read_text(path: &std::path::Path) -> Result<String, LoadError> {
     use std::io::Read;
     let origin = path.display().to_string();
     let io = |error| LoadError::Io { path: origin.clone(), error };
+    regular_file(path)?;
     let file = std::fs::File::open(path).map_err(io)?;
     let size = file.metadata().map_err(io)?.len();
     if size > MAX_FILE_BYTES {
@@ -141,6 +151,45 @@ pub fn read_text(path: &std::path::Path) -> Result<String, LoadError> {
         let column = valid.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
         LoadError::Syntax { origin, line, column, message: "not UTF-8 text (is this a binary file?)".into() }
     })
+}
+
+/// Checks that `path` (its symlinks followed) is a regular file, without opening it.
+///
+/// # Errors
+/// [`LoadError::Io`] when it cannot be looked up (missing, a broken symlink, no permission),
+/// [`LoadError::NotRegular`] naming what it is instead.
+pub fn regular_file(path: &std::path::Path) -> Result<std::fs::Metadata, LoadError> {
+    let meta = std::fs::metadata(path).map_err(|error| LoadError::Io { path: path.display().to_string(), error })?;
+    if meta.is_file() {
+        return Ok(meta);
+    }
+    Err(LoadError::NotRegular { path: path.display().to_string(), kind: file_kind(&meta.file_type()) })
+}
+
+/// What a file that is not a regular file is, in words.
+pub fn file_kind(kind: &std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if kind.is_fifo() {
+            return "a FIFO";
+        }
+        if kind.is_socket() {
+            return "a socket";
+        }
+        if kind.is_block_device() || kind.is_char_device() {
+            return "a device";
+        }
+    }
+    if kind.is_dir() {
+        "a directory"
+    } else if kind.is_symlink() {
+        "a symbolic link"
+    } else if kind.is_file() {
+        "a regular file"
+    } else {
+        "not a regular file"
+    }
 }
 
 /// Deserialises RON, turning ron's spanned error into a [`LoadError::Syntax`] whose message

@@ -68,7 +68,8 @@
 //! | module | what |
 //! |---|---|
 //! | [`math`] | `Real`, `Vec2`, `Pose`, numeric checks; the glam ↔ nalgebra boundary |
-//! | [`error`] | typed input errors naming file, line, column and field |
+//! | [`error`] | typed input errors naming file, line, column and field; inputs must be regular files |
+//! | [`escape`], [`files`] | names made safe for a terminal or a shell; the one way to write a file |
 //! | [`paper`] | the paper's blocks only: eq. (1)–(21), Tables 1–2, §3.2, Figure 2 |
 //! | [`scenario`] | maps, obstacles, the seeded clutter generator |
 //! | [`interface`] | `Controller`, `ControlOutput`, the obstacle index `ObstacleSet` |
@@ -99,9 +100,11 @@ pub mod baselines;
 pub mod config;
 pub mod controller;
 pub mod error;
+pub mod escape;
 #[cfg(feature = "experiments")]
 pub mod experiments;
 pub mod extensions;
+pub mod files;
 pub mod guidance;
 pub mod harness;
 pub mod interface;

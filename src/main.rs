@@ -9,7 +9,8 @@ fn main() -> ExitCode {
     match cli::run() {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("hybridnav: error: {e:#}");
+            // One line, nothing in it that acts on the terminal (names come from files).
+            eprintln!("hybridnav: error: {}", hybridnav::escape::printable(&format!("{e:#}")));
             ExitCode::from(2)
         }
     }

@@ -215,8 +215,9 @@ fn oversized_map_files_are_refused_unread() {
     assert!(err.to_string().contains("at most 1000000"), "{err}");
 }
 
-/// `run --trace` writes the trace while the run goes: on a config that allows 10¹⁰ steps the
-/// file grows while the process runs (it was kept in memory until the end before).
+/// `run --trace` writes the trace while the run goes: on a config that allows 10¹⁰ steps its
+/// staged file (`.long.csv.*.part` beside the target) grows while the process runs (it was
+/// kept in memory until the end before), and a killed run leaves no `long.csv`, whole or half.
 #[test]
 fn the_trace_streams_to_its_file_during_a_long_run() {
     let config = scratch("config-long.ron");
@@ -226,6 +227,12 @@ fn the_trace_streams_to_its_file_during_a_long_run() {
     std::fs::write(&map, "(start: (x: 0.0, y: 0.0, heading: 0.0), target: (x: 1000.0, y: 0.0), obstacles: [])")
         .unwrap();
     let trace = scratch("long.csv");
+    let staged = || {
+        std::fs::read_dir(trace.parent().unwrap())
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .find(|p| p.file_name().unwrap().to_string_lossy().starts_with(".long.csv."))
+    };
     let mut child = Command::new(env!("CARGO_BIN_EXE_hybridnav"))
         .args(["run", map.to_str().unwrap(), "--config", config.to_str().unwrap(), "--trace", trace.to_str().unwrap()])
         .spawn()
@@ -233,7 +240,7 @@ fn the_trace_streams_to_its_file_during_a_long_run() {
     let mut grown = 0;
     for _ in 0..600 {
         std::thread::sleep(std::time::Duration::from_millis(100));
-        grown = std::fs::metadata(&trace).map_or(0, |m| m.len());
+        grown = staged().and_then(|p| std::fs::metadata(p).ok()).map_or(0, |m| m.len());
         if grown > 4 << 20 {
             break;
         }
@@ -241,7 +248,10 @@ fn the_trace_streams_to_its_file_during_a_long_run() {
     let still_running = child.try_wait().expect("status").is_none();
     let _ = child.kill();
     let _ = child.wait();
-    let _ = std::fs::remove_file(&trace);
+    assert!(!trace.exists(), "a killed run left its trace as if it were whole");
+    if let Some(part) = staged() {
+        let _ = std::fs::remove_file(part);
+    }
     assert!(still_running, "the run ended early");
     assert!(grown > 4 << 20, "the trace did not grow while the run went ({grown} bytes)");
 }

@@ -8,6 +8,8 @@ use std::path::{Path, PathBuf};
 const LAYERS: &[&[&str]] = &[
     &["math"],
     &["error"],
+    &["escape"],
+    &["files"],
     &["paper"],
     &["scenario"],
     &["interface"],

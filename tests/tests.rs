@@ -42,6 +42,8 @@ mod physics;
 mod presets;
 /// Disturbances, model mismatch, the PID baseline, the sweep.
 mod robustness;
+/// Safe with users' files, shells and clusters: outputs, scripts, merges, names, inputs.
+mod safety;
 /// Figures 11–12 and the Lyapunov property of the sliding surface.
 mod sliding_mode;
 /// Stress batches: determinism, shards and merge, failure capture.

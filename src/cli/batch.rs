@@ -1,6 +1,6 @@
 //! `gen`, `stress` and `merge`: random clutter at scale.
 
-use super::{ConfigArg, Controller, DisturbanceArgs, Selection, emit, write_file};
+use super::{ConfigArg, Controller, DisturbanceArgs, Selection, emit, emit_text, shown};
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use hybridnav::controller::Tracker;
@@ -9,6 +9,7 @@ use hybridnav::experiments::stress::{
     run_stress, write_failures,
 };
 use hybridnav::experiments::sweep::{SweepParam, run_sweep};
+use hybridnav::files::Outputs;
 use hybridnav::harness::ControllerKind;
 use hybridnav::harness::RunSettings;
 use hybridnav::output::html::failure_replays;
@@ -17,7 +18,7 @@ use hybridnav::paper::action_selection::SelectionRule;
 use hybridnav::scenario::{ClutterSpec, Density, generate};
 use hybridnav::scenario::{Map, MapSet};
 use indicatif::{ProgressBar, ProgressStyle};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Obstacle spacing on the command line.
@@ -63,18 +64,20 @@ pub(crate) struct MapSetArgs {
     /// (quoted, matches sorted) or files, in the order given.
     #[arg(value_name = "MAPS")]
     map_files: Vec<PathBuf>,
-    /// Stop at the first map file that does not load (default: report it by path, run the
-    /// rest, exit 2 at the end).
-    #[arg(long)]
+    /// Stop at the first map file that does not load, or at a `*.ron` entry of a directory
+    /// or glob that is no regular file (default: report it by path, run the rest, exit 2 at
+    /// the end).
+    #[arg(long, requires = "map_files")]
     strict: bool,
-    /// Base seed S (map i gets a seed mixed from S and i, printed with failures).
-    #[arg(long, default_value_t = 0)]
+    /// Base seed S of generated maps (map i gets a seed mixed from S and i, printed with
+    /// failures).
+    #[arg(long, default_value_t = 0, conflicts_with = "map_files")]
     seed: u64,
-    /// Obstacles per map.
-    #[arg(long, default_value_t = 20)]
+    /// Obstacles per generated map.
+    #[arg(long, default_value_t = 20, conflicts_with = "map_files")]
     obstacles: usize,
-    /// Obstacle spacing.
-    #[arg(long, value_enum, default_value = "sparse")]
+    /// Obstacle spacing of generated maps.
+    #[arg(long, value_enum, default_value = "sparse", conflicts_with = "map_files")]
     density: DensityArg,
     #[command(flatten)]
     config: ConfigArg,
@@ -142,12 +145,22 @@ impl BatchMaps {
 }
 
 impl MapSetArgs {
-    /// The named map set, if any files were named.
+    /// The named map set, if any files were named. What a directory or glob skipped is
+    /// reported on stderr, or, with `--strict`, ends the command.
     fn map_set(&self) -> Result<Option<MapSet>> {
         if self.map_files.is_empty() {
             return Ok(None);
         }
-        Ok(Some(MapSet::expand(&self.map_files)?))
+        let set = MapSet::expand(&self.map_files)?;
+        if let Some(first) = set.skipped.first() {
+            if self.strict {
+                bail!("{first} (--strict)");
+            }
+            for skipped in &set.skipped {
+                eprintln!("hybridnav: warning: {skipped}");
+            }
+        }
+        Ok(Some(set))
     }
 
     /// The batch's map count: the set's, or `--maps` (default `default`) for generated maps.
@@ -173,7 +186,7 @@ impl MapSetArgs {
         let unloaded = errors
             .into_iter()
             .map(|(index, e)| {
-                eprintln!("hybridnav: error: {e}");
+                eprintln!("hybridnav: error: {}", hybridnav::escape::printable(&e.to_string()));
                 UnloadedMap { index, file: set.file(index).display().to_string(), error: e.to_string() }
             })
             .collect();
@@ -207,20 +220,21 @@ pub(crate) struct StressArgs {
     #[arg(long, value_enum)]
     selection: Option<Selection>,
     /// Which controller drives.
-    #[arg(long, value_enum, default_value = "hybrid")]
+    #[arg(long, value_enum, default_value = "hybrid", conflicts_with = "controllers")]
     controller: Controller,
     /// Print one JSON object (summary and episodes) on stdout.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "slurm")]
     json: bool,
-    /// Write every failing map, and a shrunk copy, into this directory.
+    /// Write every failing map, and a shrunk copy, into this directory (never over an
+    /// existing file: a name already taken gets `-2`, `-3`, …).
     #[arg(long, value_name = "DIR")]
     failures: Option<PathBuf>,
     /// Write a self-contained HTML report page: the summary, a sortable table of episodes,
     /// histograms, and a replay of each failure (the first 100).
-    #[arg(long, value_name = "FILE.html")]
+    #[arg(long, value_name = "FILE.html", conflicts_with = "slurm")]
     html: Option<PathBuf>,
     /// Run both selection rules on the same maps and compare path lengths.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "selection")]
     compare: bool,
     /// Also run these controllers on the same maps and compare them (e.g. hybrid,dwa); the
     /// first is the report's main run. With --failures, maps where one succeeds and another
@@ -233,7 +247,7 @@ pub(crate) struct StressArgs {
     #[arg(long, value_name = "I/N")]
     shard: Option<String>,
     /// Shard count N for an index taken from the environment.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", conflicts_with = "shard")]
     shard_count: Option<usize>,
     /// Print (do not run) a bash script that submits this batch as a Slurm job array of N
     /// shards plus a dependent merge job; needs --results.
@@ -262,7 +276,12 @@ pub(crate) fn gen_command(args: GenArgs) -> Result<ExitCode> {
     let map = generate(args.seed, &spec)?;
     let text = format!("{}\n", map.to_ron_string()?);
     match &args.output {
-        Some(path) => write_file(path, text.as_bytes())?,
+        Some(path) => {
+            let mut outputs = Outputs::new();
+            outputs.inputs(args.config.inputs());
+            outputs.put(path, text.as_bytes())?;
+            outputs.commit()?;
+        }
         None => emit(&text)?,
     }
     Ok(ExitCode::SUCCESS)
@@ -272,66 +291,148 @@ fn resolve_shard(args: &StressArgs) -> Result<Shard> {
     if let Some(text) = &args.shard {
         return Ok(Shard::parse(text)?);
     }
-    Ok(Shard::from_env(|k| std::env::var(k).ok(), args.shard_count)?.unwrap_or(Shard::ALL))
+    match Shard::from_env(|k| std::env::var(k).ok(), args.shard_count)? {
+        Some(shard) => Ok(shard),
+        None if args.shard_count.is_some() => bail!(
+            "--shard-count is the count for an index from the environment, and neither JOB_COMPLETION_INDEX nor SLURM_ARRAY_TASK_ID is set: pass --shard I/N"
+        ),
+        None => Ok(Shard::ALL),
+    }
 }
 
-/// The `stress` arguments of this process without `--slurm N` and `--results DIR`.
-fn args_without_slurm() -> Vec<String> {
+/// Options of `stress` whose values are paths, made absolute in a Slurm script (with the map
+/// files, the positional arguments).
+const PATH_OPTIONS: [&str; 2] = ["config", "failures"];
+
+/// The `stress` arguments of this process for a Slurm task: without `--slurm N`, `--results
+/// DIR` and `--json`, every path (map files, `--config`, `--failures`) absolute. Which words
+/// take a value is read from the command's own definition, so every option passes through.
+fn task_arguments() -> Result<Vec<String>> {
+    let command = StressArgs::augment_args(clap::Command::new("stress"));
+    let takes_value = |long: &str| -> Option<(bool, bool)> {
+        command.get_arguments().find(|a| a.get_long() == Some(long)).map(|a| {
+            let id = a.get_id().as_str();
+            (a.get_action().takes_values(), PATH_OPTIONS.contains(&id))
+        })
+    };
+    let absolute = |word: &str| -> Result<String> {
+        let path = std::path::absolute(word).with_context(|| format!("{word}: cannot make the path absolute"))?;
+        path.into_os_string().into_string().map_err(|p| anyhow::anyhow!("{}: not UTF-8", p.to_string_lossy()))
+    };
     let mut out = Vec::new();
     let mut words = std::env::args().skip_while(|a| a != "stress").skip(1);
+    let mut positional_only = false;
     while let Some(word) = words.next() {
-        match word.as_str() {
-            "--json" => {}
-            "--slurm" | "--results" => {
-                words.next();
-            }
-            w if w.starts_with("--slurm=") || w.starts_with("--results=") => {}
-            _ => out.push(word),
+        if positional_only || !word.starts_with("--") {
+            out.push(absolute(&word)?);
+            continue;
+        }
+        if word == "--" {
+            positional_only = true;
+            out.push(word);
+            continue;
+        }
+        let (name, inline) = match word[2..].split_once('=') {
+            Some((name, value)) => (name.to_owned(), Some(value.to_owned())),
+            None => (word[2..].to_owned(), None),
+        };
+        let (value_taken, is_path) = takes_value(&name).unwrap_or((false, false));
+        let value = match (&inline, value_taken) {
+            (Some(v), _) => Some(v.clone()),
+            (None, true) => words.next(),
+            (None, false) => None,
+        };
+        if matches!(name.as_str(), "slurm" | "results" | "json") {
+            continue;
+        }
+        out.push(format!("--{name}"));
+        if let Some(v) = value {
+            out.push(if is_path { absolute(&v)? } else { v });
         }
     }
-    out
+    Ok(out)
+}
+
+/// `--slurm N --results DIR`: the inputs checked as a run would check them (config, options,
+/// every map loading), then the submission script printed.
+fn slurm_command(args: &StressArgs, shards: usize, results: &Path) -> Result<ExitCode> {
+    if shards == 0 {
+        bail!("--slurm must be at least 1");
+    }
+    if args.shard.is_some() || args.shard_count.is_some() {
+        bail!("--slurm sets the shards itself: drop --shard and --shard-count");
+    }
+    let results = std::path::absolute(results).context("cannot resolve --results")?;
+    let results = results.to_str().context("--results: the path is not UTF-8")?.to_owned();
+    if results.contains('%') {
+        bail!(
+            "--results {}: Slurm reads % in a log path as a pattern; choose a directory without one",
+            shown(Path::new(&results))
+        );
+    }
+    let job = StressJob::prepare(args, Shard::ALL)?;
+    if let Some(first) = job.batch_maps.unloaded.first() {
+        bail!("{}: every map of a Slurm batch must load ({} do not)", first.error, job.batch_maps.unloaded.len());
+    }
+    let exe = std::env::current_exe().context("cannot find this executable")?;
+    let exe = exe.to_str().context("the executable's path is not UTF-8")?.to_owned();
+    emit(&hybridnav::experiments::stress::slurm::script(&exe, &task_arguments()?, shards, &results))?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// A `stress` batch with every input checked and every output staged: what runs, or what a
+/// Slurm script submits.
+struct StressJob {
+    spec: StressSpec,
+    batch_maps: BatchMaps,
+    fingerprint: Option<String>,
+    rule: SelectionRule,
+    pool: rayon::ThreadPool,
+    outputs: Outputs,
+    html: Option<hybridnav::files::Slot>,
+}
+
+impl StressJob {
+    /// Loads the config and the maps `shard` owns, checks the options, and stages the
+    /// outputs (`--html`, the `--failures` directory) before anything runs.
+    fn prepare(args: &StressArgs, shard: Shard) -> Result<Self> {
+        let config = args.disturbance.apply(args.set.config.load()?)?;
+        let set = args.set.map_set()?;
+        let count = args.set.count(&set, args.maps, 1000)?;
+        check_batch_size(count, shard.owned_of(count))?;
+        let mut outputs = Outputs::new();
+        outputs.inputs(args.set.config.inputs());
+        if let Some(set) = &set {
+            outputs.inputs(set.files.iter().map(PathBuf::as_path));
+        }
+        let html = args.html.as_deref().map(|p| outputs.create(p)).transpose()?;
+        if let (Some(dir), None) = (&args.failures, args.slurm) {
+            outputs.dir(dir)?;
+            Outputs::check_writable(dir)?;
+        }
+        let pool = args.set.pool()?;
+        let clutter = config.clutter_spec(args.set.obstacles, args.set.density.into());
+        let rule = if args.compare {
+            SelectionRule::Proposed
+        } else {
+            args.selection.map_or(config.selection.rule, Into::into)
+        };
+        let main = args.controllers.first().copied().unwrap_or(args.controller);
+        let settings = RunSettings::new(config, Some(rule), main.into());
+        let spec = args.set.spec(count, clutter, settings, shard);
+        let fingerprint = set.as_ref().map(MapSet::fingerprint);
+        let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
+        Ok(Self { spec, batch_maps, fingerprint, rule, pool, outputs, html })
+    }
 }
 
 pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
     if let (Some(shards), Some(results)) = (args.slurm, &args.results) {
-        if shards == 0 {
-            bail!("--slurm must be at least 1");
-        }
-        if args.shard.is_some() || args.shard_count.is_some() {
-            bail!("--slurm sets the shards itself: drop --shard and --shard-count");
-        }
-        // Check the inputs now, so that the jobs do not all fail later.
-        let _ = args.disturbance.apply(args.set.config.load()?)?;
-        let exe = std::env::current_exe().context("cannot find this executable")?;
-        let results = std::path::absolute(results).context("cannot resolve --results")?;
-        let script = hybridnav::experiments::stress::slurm::script(
-            &exe.display().to_string(),
-            &args_without_slurm(),
-            shards,
-            &results.display().to_string(),
-        );
-        emit(&script)?;
-        return Ok(ExitCode::SUCCESS);
+        return slurm_command(&args, shards, results);
     }
-    let config = args.disturbance.apply(args.set.config.load()?)?;
     let shard = resolve_shard(&args)?;
-    let set = args.set.map_set()?;
-    let count = args.set.count(&set, args.maps, 1000)?;
-    check_batch_size(count, shard.owned_of(count))?;
-    let pool = args.set.pool()?;
-    let clutter = config.clutter_spec(args.set.obstacles, args.set.density.into());
-    let rule =
-        if args.compare { SelectionRule::Proposed } else { args.selection.map_or(config.selection.rule, Into::into) };
-    let main = args.controllers.first().copied().unwrap_or(args.controller);
-    let settings = RunSettings::new(config, Some(rule), main.into());
-    let spec = args.set.spec(count, clutter, settings, shard);
-    let fingerprint = set.as_ref().map(MapSet::fingerprint);
-    let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
+    let StressJob { spec, batch_maps, fingerprint, rule, pool, mut outputs, html } = StressJob::prepare(&args, shard)?;
     let maps = &batch_maps.maps;
-    if let Some(dir) = &args.failures {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("{}: cannot create the failures directory", dir.display()))?;
-    }
 
     let runs = maps.len() * if args.compare { 2 } else { 1 };
     let bar = ProgressBar::new(runs as u64);
@@ -340,6 +441,7 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let tick = || bar.inc(1);
+    let others: Vec<ControllerKind> = args.controllers.iter().skip(1).map(|&c| c.into()).collect();
     let batch = BatchSettings {
         batch_maps: spec.maps,
         seed: spec.seed,
@@ -350,39 +452,43 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         preset: args.set.config.preset(),
         compare: args.compare,
         map_set: fingerprint,
+        other_controllers: others.clone(),
+        config: spec.settings.config.clone(),
     };
-    let others: Vec<ControllerKind> = args.controllers.iter().skip(1).map(|&c| c.into()).collect();
     let plan = BatchPlan { spec: &spec, maps, rule, compare: args.compare, others: &others };
     let label = |records: &mut [EpisodeRecord]| batch_maps.label(records);
     let outcome = pool.install(|| run_stress(&plan, batch, batch_maps.unloaded.clone(), &label, &tick));
     bar.finish_and_clear();
     let report = &outcome.report;
 
-    if let Some(dir) = &args.failures {
-        let preset = args.set.config.preset_label();
-        let written = pool
-            .install(|| write_failures(dir, &outcome, maps, &spec.settings, preset))
-            .with_context(|| format!("{}: cannot write a failure", dir.display()))?;
-        eprintln!("wrote {} failing maps (and shrunk copies) to {}", written.failing, dir.display());
+    let written = match &args.failures {
+        Some(dir) => {
+            let preset = args.set.config.preset_label();
+            Some(pool.install(|| write_failures(dir, &outcome, maps, &spec.settings, preset, &mut outputs))?)
+        }
+        None => None,
+    };
+    if let Some(slot) = html {
+        let runs = pool.install(|| rerun_failures(maps, report, &spec.settings, MAX_REPLAYS));
+        let replays = failure_replays(&runs);
+        let page = hybridnav::output::html::report_page(report, &stress_summary(report), &replays);
+        outputs.write(slot, page.as_bytes())?;
+    }
+    outputs.commit()?;
+    if let (Some(written), Some(dir)) = (written, &args.failures) {
+        eprintln!("wrote {} failing maps (and shrunk copies) to {}", written.failing, shown(dir));
         if written.split > 0 {
             eprintln!(
                 "wrote {} maps where another controller succeeded, under {}/<controller>/",
                 written.split,
-                dir.display()
+                shown(dir)
             );
         }
-    }
-
-    if let Some(path) = &args.html {
-        let runs = pool.install(|| rerun_failures(maps, report, &spec.settings, MAX_REPLAYS));
-        let replays = failure_replays(&runs);
-        let page = hybridnav::output::html::report_page(report, &stress_summary(report), &replays);
-        write_file(path, page.as_bytes())?;
     }
     if args.json {
         emit(&format!("{}\n", serde_json::to_string(report)?))?;
     } else {
-        emit(&format!("{}\n", stress_summary(report)))?;
+        emit_text(&format!("{}\n", stress_summary(report)))?;
     }
     Ok(batch_maps.status(if report.summary.collisions > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS }))
 }
@@ -390,19 +496,28 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
 /// Failures a report page carries a replay of.
 const MAX_REPLAYS: usize = 100;
 
+/// The largest shard report `merge` reads \[bytes\]: a shard of a million maps with a second
+/// controller is about 1 GB.
+const MAX_SHARD_BYTES: u64 = 4 << 30;
+
 pub(crate) fn merge_command(args: MergeArgs) -> Result<ExitCode> {
     let mut reports = Vec::with_capacity(args.files.len());
     for path in &args.files {
-        let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
-        let report: StressReport =
-            serde_json::from_str(&text).with_context(|| format!("{}: not a `stress --json` report", path.display()))?;
-        reports.push(report);
+        let meta = hybridnav::error::regular_file(path)?;
+        if meta.len() > MAX_SHARD_BYTES {
+            bail!("{}: {} bytes: shard reports over {MAX_SHARD_BYTES} bytes are not read", shown(path), meta.len());
+        }
+        let file = std::fs::File::open(path).with_context(|| format!("{}: cannot read", shown(path)))?;
+        let reader = std::io::BufReader::new(std::io::Read::take(file, MAX_SHARD_BYTES + 1));
+        let report: StressReport = serde_json::from_reader(reader)
+            .with_context(|| format!("{}: not a `stress --json` report of this version", shown(path)))?;
+        reports.push((shown(path), report));
     }
-    let merged = StressReport::merge(reports)?;
+    let merged = StressReport::merge_named(reports)?;
     if args.json {
         emit(&format!("{}\n", serde_json::to_string(&merged)?))?;
     } else {
-        emit(&format!("{}\n", stress_summary(&merged)))?;
+        emit_text(&format!("{}\n", stress_summary(&merged)))?;
     }
     Ok(if merged.summary.collisions > 0 { ExitCode::from(1) } else { ExitCode::SUCCESS })
 }
@@ -460,6 +575,12 @@ pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
     let clutter = config.clutter_spec(args.set.obstacles, args.set.density.into());
     let settings = RunSettings::new(config, None, args.controller.into());
     let spec = args.set.spec(count, clutter, settings, Shard::ALL);
+    let mut outputs = Outputs::new();
+    outputs.inputs(args.set.config.inputs());
+    if let Some(set) = &set {
+        outputs.inputs(set.files.iter().map(PathBuf::as_path));
+    }
+    let plot = args.plot.as_deref().map(|p| outputs.create(p)).transpose()?;
     let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
     let bar = ProgressBar::new((batch_maps.maps.len() * args.levels.len() * trackers.len()) as u64);
     bar.set_style(
@@ -469,13 +590,14 @@ pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
     let tick = || bar.inc(1);
     let report = pool.install(|| run_sweep(&spec, &batch_maps.maps, param, &args.levels, &trackers, &tick))?;
     bar.finish_and_clear();
-    if let Some(path) = &args.plot {
-        write_file(path, hybridnav::output::plot::plot_sweep(&report)?.as_bytes())?;
+    if let Some(slot) = plot {
+        outputs.write(slot, hybridnav::output::plot::plot_sweep(&report)?.as_bytes())?;
     }
+    outputs.commit()?;
     if args.json {
         emit(&format!("{}\n", serde_json::to_string(&report)?))?;
     } else {
-        emit(&sweep_table(&report))?;
+        emit_text(&sweep_table(&report))?;
     }
     Ok(batch_maps.status(ExitCode::SUCCESS))
 }
@@ -494,7 +616,7 @@ pub(crate) struct AblateArgs {
     #[arg(long)]
     json: bool,
     /// Print the table as Markdown (what docs/extensions.md shows).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "json")]
     markdown: bool,
     #[command(flatten)]
     disturbance: DisturbanceArgs,
@@ -549,7 +671,7 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
         };
         emit(&format!("{}\n", serde_json::to_string(&output)?))?;
     } else if args.markdown {
-        emit(&ablation_markdown(&rows))?;
+        emit_text(&ablation_markdown(&rows))?;
     } else {
         let maps = if from_files {
             format!("{count} maps from files")
@@ -564,7 +686,7 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
         let mut text =
             format!("ablation: {maps}, {}, guidance {}\n", config.selection.rule.label(), config.guidance.mode.label());
         text.push_str(&ablation_table(&rows));
-        emit(&text)?;
+        emit_text(&text)?;
     }
     Ok(batch_maps.status(ExitCode::SUCCESS))
 }

@@ -1,8 +1,9 @@
 //! `import barn`: BARN's SDF worlds as RON maps at our robot's scale.
 
-use super::{ConfigArg, emit, write_file};
+use super::{ConfigArg, emit_text, shown};
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
+use hybridnav::files::Outputs;
 use hybridnav::scenario::barn;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -37,7 +38,7 @@ fn world_number(path: &Path) -> Result<usize> {
     let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or_default();
     stem.strip_prefix("world_")
         .and_then(|n| n.parse().ok())
-        .with_context(|| format!("{}: not a BARN world file name (world_N.world)", path.display()))
+        .with_context(|| format!("{}: not a BARN world file name (world_N.world)", shown(path)))
 }
 
 pub(crate) fn import_command(kind: ImportKind) -> Result<ExitCode> {
@@ -49,6 +50,8 @@ pub(crate) fn import_command(kind: ImportKind) -> Result<ExitCode> {
     let scale = config.robot.body_radius / args.robot_radius;
     // Everything is read and checked before anything is written.
     let mut maps = Vec::with_capacity(args.worlds.len());
+    let mut inputs = args.worlds.clone();
+    inputs.extend(args.config.inputs().map(Path::to_path_buf));
     for world in &args.worlds {
         let n = world_number(world)?;
         let text = hybridnav::error::read_text(world)?;
@@ -58,22 +61,27 @@ pub(crate) fn import_command(kind: ImportKind) -> Result<ExitCode> {
             None => world.parent().unwrap_or(Path::new(".")).join("path_files"),
         };
         let path_file = dir.join(format!("path_{n}.npy"));
-        let bytes = std::fs::read(&path_file).with_context(|| format!("{}: cannot read", path_file.display()))?;
+        hybridnav::error::regular_file(&path_file)?;
+        let bytes = std::fs::read(&path_file).with_context(|| format!("{}: cannot read", shown(&path_file)))?;
+        inputs.push(path_file.clone());
         let cells = barn::path_cells(&bytes, &path_file.display().to_string())?;
         let map = barn::map(n, &cylinders, scale, barn::optimal_path_length(&cells));
         map.validate(config.robot.body_radius)
-            .with_context(|| format!("{}: the imported map is impossible at this scale", world.display()))?;
+            .with_context(|| format!("{}: the imported map is impossible at this scale", shown(world)))?;
         maps.push((n, map));
     }
-    std::fs::create_dir_all(&args.output).with_context(|| format!("{}: cannot create", args.output.display()))?;
+    let mut outputs = Outputs::new();
+    outputs.inputs(inputs.iter().map(PathBuf::as_path));
+    outputs.dir(&args.output)?;
     for (n, map) in &maps {
         let file = args.output.join(format!("barn-{n}.ron"));
         let header = format!(
             "// BARN world {n} (MIT licence, the BARN benchmark), scaled by {scale} = Rr {} / robot radius {}\n",
             config.robot.body_radius, args.robot_radius
         );
-        write_file(&file, format!("{header}{}\n", map.to_ron_string()?).as_bytes())?;
+        outputs.put(&file, format!("{header}{}\n", map.to_ron_string()?).as_bytes())?;
     }
-    emit(&format!("imported {} BARN worlds into {} (scale {scale:.6})\n", maps.len(), args.output.display()))?;
+    outputs.commit()?;
+    emit_text(&format!("imported {} BARN worlds into {} (scale {scale:.6})\n", maps.len(), shown(&args.output)))?;
     Ok(ExitCode::SUCCESS)
 }

@@ -165,6 +165,11 @@ impl ConfigArg {
         Ok(config)
     }
 
+    /// The files this reads: the `--config` file, if any.
+    pub(crate) fn inputs(&self) -> impl Iterator<Item = &Path> {
+        self.config.as_deref().into_iter()
+    }
+
     /// The preset the config is read over.
     pub(crate) fn preset(&self) -> Preset {
         Preset::from(self.preset)
@@ -261,7 +266,7 @@ pub fn run() -> Result<ExitCode> {
         Command::Import(kind) => import::import_command(kind),
         Command::Config(args) => {
             let text = args.config.load()?.to_ron_string().context("cannot write the config as RON")?;
-            emit(&format!("{text}\n"))?;
+            emit_text(&format!("{text}\n"))?;
             Ok(ExitCode::SUCCESS)
         }
     }
@@ -277,13 +282,21 @@ pub(crate) fn emit(text: &str) -> Result<()> {
     }
 }
 
-pub(crate) fn write_file(path: &Path, contents: &[u8]) -> Result<()> {
-    std::fs::write(path, contents).with_context(|| format!("{}: cannot write", path.display()))
+/// Writes text for a person to stdout, every control character but the newline escaped
+/// ([`hybridnav::escape::printable_lines`]): nothing from a file acts on the terminal.
+pub(crate) fn emit_text(text: &str) -> Result<()> {
+    emit(&hybridnav::escape::printable_lines(text))
 }
 
+/// The map's name (or the file's stem), printable on one line.
 pub(crate) fn map_label(map: &Map, path: &Path) -> String {
     let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    map.display_name(&stem).to_owned()
+    hybridnav::escape::printable(map.display_name(&stem)).into_owned()
+}
+
+/// A path as shown in a message: printable on one line.
+pub(crate) fn shown(path: &Path) -> String {
+    hybridnav::escape::printable(&path.display().to_string()).into_owned()
 }
 
 fn bench_command(args: BenchArgs) -> Result<ExitCode> {
@@ -292,7 +305,7 @@ fn bench_command(args: BenchArgs) -> Result<ExitCode> {
     if args.json {
         emit(&format!("{}\n", serde_json::to_string(&b)?))?;
     } else {
-        emit(&hybridnav::output::text::bench_table(&b))?;
+        emit_text(&hybridnav::output::text::bench_table(&b))?;
     }
     Ok(ExitCode::SUCCESS)
 }

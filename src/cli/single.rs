@@ -1,6 +1,6 @@
 //! `run`, `check` and `surface`: one map, or the fuzzy controller alone.
 
-use super::{ConfigArg, Controller, DisturbanceArgs, Selection, emit, map_label, write_file};
+use super::{ConfigArg, Controller, DisturbanceArgs, Selection, emit, emit_text, map_label};
 use anyhow::{Context, Result};
 
 /// The most steps a plot draws (the run's steps evenly thinned to this).
@@ -9,6 +9,7 @@ const PLOT_STEPS: usize = 100_000;
 const GIF_FRAMES: usize = 80;
 const GIF_DELAY_MS: u32 = 100;
 use clap::Args;
+use hybridnav::files::Outputs;
 use hybridnav::harness::{RunSettings, run_map};
 use hybridnav::output::report::RunReport;
 use hybridnav::scenario::Map;
@@ -76,12 +77,20 @@ pub(crate) struct SurfaceArgs {
 pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
     let config = args.disturbance.apply(args.config.load()?)?;
     let map = Map::load(&args.map, config.robot.body_radius)?;
+    // Every output is staged before the run (a bad path fails now, having written nothing)
+    // and appears only when all of them are done.
+    let mut outputs = Outputs::new();
+    outputs.input(&args.map);
+    outputs.inputs(args.config.inputs());
+    let mut stage = |path: &Option<PathBuf>| path.as_deref().map(|p| outputs.create(p)).transpose();
+    let (trace_slot, plot_slot, html_slot, gif_slot) =
+        (stage(&args.trace)?, stage(&args.plot)?, stage(&args.html)?, stage(&args.gif)?);
     let mut settings = RunSettings::new(config, args.selection.map(Into::into), args.controller.into());
     settings.noise_seed = args.noise_seed;
     // The trace streams to its file; the plot keeps at most 100 000 evenly spaced steps.
-    let mut trace = match &args.trace {
-        Some(path) => {
-            let file = std::fs::File::create(path).with_context(|| format!("{}: cannot write", path.display()))?;
+    let mut trace = match trace_slot {
+        Some(slot) => {
+            let file = outputs.file(slot).try_clone().context("cannot write the trace")?;
             Some(hybridnav::output::trace::TraceWriter::new(std::io::BufWriter::new(file)))
         }
         None => None,
@@ -102,7 +111,7 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
         step += 1;
     });
     if let (Some(t), Some(path)) = (trace, &args.trace) {
-        t.finish().with_context(|| format!("{}: cannot write", path.display()))?;
+        t.finish().with_context(|| format!("{}: cannot write", super::shown(path)))?;
     }
     let label = map_label(&map, &args.map);
     let report = RunReport::new(&label, args.config.preset(), c.selection.rule, settings.controller, &result);
@@ -116,25 +125,27 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
         report.verdict.label()
     );
     let (rr, delta) = (c.robot.body_radius, c.selection.safety_margin);
-    if let Some(path) = &args.plot {
+    if let Some(slot) = plot_slot {
         let svg = hybridnav::output::plot::plot_run(&map, &records, planned, rr, delta, &title)?;
-        write_file(path, svg.as_bytes())?;
+        outputs.write(slot, svg.as_bytes())?;
     }
-    if let Some(path) = &args.html {
+    if let Some(slot) = html_slot {
         let data = hybridnav::output::html::ReplayData::new(&title, &map, c, &result, &records, planned);
-        write_file(path, hybridnav::output::html::replay_page(&data).as_bytes())?;
+        outputs.write(slot, hybridnav::output::html::replay_page(&data).as_bytes())?;
     }
-    if let Some(path) = &args.gif {
+    if let (Some(slot), Some(path)) = (gif_slot, &args.gif) {
         let animation = hybridnav::output::gif::Animation { frames: GIF_FRAMES, delay_ms: GIF_DELAY_MS };
         let set = hybridnav::interface::ObstacleSet::for_map(&map, c);
         let radii: Vec<f64> = (0..set.len()).map(|i| set.convergence_radius(i)).collect();
-        hybridnav::output::gif::animate_run(&map, &records, planned, (rr, &radii), path, animation)
-            .with_context(|| format!("{}: cannot write the GIF", path.display()))?;
+        let staged = outputs.staged_path(slot);
+        hybridnav::output::gif::animate_run(&map, &records, planned, (rr, &radii), staged, animation)
+            .with_context(|| format!("{}: cannot write the GIF", super::shown(path)))?;
     }
+    outputs.commit()?;
     if args.json {
         emit(&format!("{}\n", report.to_json()))?;
     } else {
-        emit(&format!("{}\n", report.to_text()))?;
+        emit_text(&format!("{}\n", report.to_text()))?;
     }
     let success =
         result.outcome == hybridnav::sim::Outcome::Reached && result.verdict() != hybridnav::sim::Verdict::Collision;
@@ -146,7 +157,7 @@ pub(crate) fn check_command(args: CheckArgs) -> Result<ExitCode> {
     let map = Map::load(&args.map, config.robot.body_radius)?;
     let label = map_label(&map, &args.map);
     let check = hybridnav::experiments::check::MapCheck::of(&map, &config);
-    emit(&hybridnav::output::text::map_check(&label, &check, &config))?;
+    emit_text(&hybridnav::output::text::map_check(&label, &check, &config))?;
     Ok(match check.reachability {
         hybridnav::experiments::check::Reachability::Unreachable => ExitCode::from(1),
         _ => ExitCode::SUCCESS,
@@ -165,14 +176,18 @@ pub(crate) fn surface_command(args: SurfaceArgs) -> Result<ExitCode> {
         n,
     );
     let csv = hybridnav::experiments::surface::surface_csv(&points);
+    let mut outputs = Outputs::new();
+    outputs.inputs(args.config.inputs());
     if let Some(path) = &args.plot {
-        let svg = hybridnav::output::plot::plot_surface(&points, n)?;
-        write_file(path, svg.as_bytes())?;
+        let slot = outputs.create(path)?;
+        outputs.write(slot, hybridnav::output::plot::plot_surface(&points, n)?.as_bytes())?;
     }
-    match &args.csv {
-        Some(path) => write_file(path, csv.as_bytes())?,
-        None if args.plot.is_none() => emit(&csv)?,
-        None => {}
+    if let Some(path) = &args.csv {
+        outputs.put(path, csv.as_bytes())?;
+    }
+    outputs.commit()?;
+    if args.csv.is_none() && args.plot.is_none() {
+        emit(&csv)?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -11,6 +11,40 @@ use std::path::{Path, PathBuf};
 pub struct MapSet {
     /// The map files; map `i` of the batch is `files[i]`.
     pub files: Vec<PathBuf>,
+    /// What a directory or glob named `*.ron` but is no regular file (a FIFO, a directory, a
+    /// broken symbolic link): not part of the set, reported so that nothing is left out
+    /// silently.
+    pub skipped: Vec<Skipped>,
+}
+
+/// An entry of a directory or glob that is not a map file.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Skipped {
+    /// The entry.
+    pub path: PathBuf,
+    /// What it is.
+    pub kind: &'static str,
+}
+
+impl std::fmt::Display for Skipped {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}: skipped: {}, not a regular file",
+            crate::escape::printable(&self.path.display().to_string()),
+            self.kind
+        )
+    }
+}
+
+/// What `path` is when it is not a regular file (its symlinks followed), `None` when it is one.
+fn not_regular(path: &Path) -> Option<&'static str> {
+    match std::fs::metadata(path) {
+        Ok(meta) if meta.is_file() => None,
+        Ok(meta) => Some(crate::error::file_kind(&meta.file_type())),
+        Err(_) if std::fs::symlink_metadata(path).is_ok() => Some("a broken symbolic link"),
+        Err(_) => Some("unreadable"),
+    }
 }
 
 /// The maps of a set that loaded, and the errors of those that did not, by index.
@@ -48,36 +82,54 @@ impl MapSet {
     /// # Behavior
     /// A directory contributes its `*.ron` files (not recursing), sorted by name; an argument
     /// with `*`, `?` or `[` is a glob, its matches sorted; anything else is taken as a file
-    /// (a missing one is reported when it is loaded, with the rest of the batch). A directory
-    /// or glob that yields nothing is an error.
+    /// (a missing one is reported when it is loaded, with the rest of the batch). Entries of a
+    /// directory or glob that are named `*.ron` but are no regular file go to
+    /// [`MapSet::skipped`]. A directory or glob that yields no map file is an error.
     ///
     /// # Errors
     /// [`MapSetError`] naming the argument: a directory or glob that cannot be listed, or that
     /// holds no map file.
     pub fn expand(args: &[PathBuf]) -> Result<Self, MapSetError> {
         let mut files = Vec::new();
+        let mut skipped = Vec::new();
         for arg in args {
             let text = arg.to_string_lossy();
             let list = |problem: String| MapSetError::List { path: text.to_string(), problem };
             let mut found: Vec<PathBuf> = if arg.is_dir() {
-                std::fs::read_dir(arg)
-                    .map_err(|e| list(e.to_string()))?
-                    .filter_map(|e| e.ok().map(|e| e.path()))
-                    .filter(|p| p.extension().is_some_and(|x| x == "ron") && p.is_file())
-                    .collect()
+                let mut entries = Vec::new();
+                for entry in std::fs::read_dir(arg).map_err(|e| list(e.to_string()))? {
+                    entries.push(entry.map_err(|e| list(e.to_string()))?.path());
+                }
+                entries.retain(|p| p.extension().is_some_and(|x| x == "ron"));
+                entries
             } else if is_glob(&text) {
-                glob::glob(&text).map_err(|e| list(e.to_string()))?.filter_map(Result::ok).collect()
+                let mut entries = Vec::new();
+                for entry in glob::glob(&text).map_err(|e| list(e.to_string()))? {
+                    entries.push(entry.map_err(|e| list(e.to_string()))?);
+                }
+                entries
             } else {
                 files.push(arg.clone());
                 continue;
             };
-            if found.is_empty() {
+            found.sort();
+            let before = skipped.len();
+            found.retain(|p| match not_regular(p) {
+                None => true,
+                Some(kind) => {
+                    skipped.push(Skipped { path: p.clone(), kind });
+                    false
+                }
+            });
+            if found.is_empty() && skipped.len() == before {
                 return Err(MapSetError::Empty(text.to_string()));
             }
-            found.sort();
             files.extend(found);
         }
-        Ok(Self { files })
+        if files.is_empty() {
+            return Err(MapSetError::Empty(args.iter().map(|a| a.display().to_string()).collect::<Vec<_>>().join(" ")));
+        }
+        Ok(Self { files, skipped })
     }
 
     /// Number of maps.

@@ -8,5 +8,5 @@ mod obstacle;
 
 pub use clutter::{ClutterSpec, CrowdedError, Density, generate};
 pub use map::{MAX_EXTENT, MAX_OBSTACLES, Map, Point};
-pub use map_set::{Loaded, MapSet, MapSetError};
+pub use map_set::{Loaded, MapSet, MapSetError, Skipped};
 pub use obstacle::{Obstacle, clearance_scale};

@@ -3,9 +3,10 @@
 //! keep. The command line only parses, reports progress and writes what this returns.
 
 use super::{
-    BatchSettings, ControllerComparison, EpisodeRecord, Shard, StressReport, StressSpec, UnloadedMap, run_batch,
-    run_batch_counted, settings_of, write_failure,
+    BatchSettings, ControllerComparison, EpisodeRecord, FailureFiles, Shard, StressReport, StressSpec, UnloadedMap,
+    failure_files, failure_texts, run_batch, run_batch_counted, settings_of,
 };
+use crate::files::{OutputError, Outputs};
 use crate::guidance::{Polyline, planned_line};
 use crate::harness::{ControllerKind, RunSettings, run_map};
 use crate::paper::action_selection::SelectionRule;
@@ -100,6 +101,7 @@ pub fn run_stress(
             }
         }
         report.controllers = Some(comparison);
+        report.other_episodes = runs.into_iter().skip(1).collect();
     }
     BatchOutcome { report, split_failures }
 }
@@ -113,25 +115,53 @@ pub struct FailuresWritten {
     pub split: usize,
 }
 
-/// Writes every failing map of `outcome` into `dir` ([`write_failure`]: the map, a shrunk
-/// copy, the config and a replay command), and the split failures under `dir/<controller>/`,
-/// on the current rayon pool. `preset` names the preset the config was read over.
+/// Stages every failing map of `outcome` in `dir` (the map, a shrunk copy, the config and a
+/// replay command: [`failure_texts`]), and the split failures under `dir/<controller>/`,
+/// shrinking on the current rayon pool. The files appear when `outputs` is committed; their
+/// names ([`failure_files`]) collide neither with each other nor with a file already there,
+/// and the commit refuses to replace one that appeared meanwhile. `preset` names the preset
+/// the config was read over.
 ///
 /// # Errors
-/// The first file that cannot be written.
+/// The first file that cannot be staged.
 pub fn write_failures(
     dir: &Path,
     outcome: &BatchOutcome,
     maps: &[(usize, Map)],
     settings: &RunSettings,
     preset: &str,
-) -> std::io::Result<FailuresWritten> {
+    outputs: &mut Outputs,
+) -> Result<FailuresWritten, OutputError> {
+    outputs.dir(dir)?;
     let failing: Vec<_> = failing(maps, &outcome.report).collect();
-    failing.par_iter().try_for_each(|(map, record)| write_failure(dir, record, map, settings, preset).map(drop))?;
-    for split in &outcome.split_failures {
-        let sub = dir.join(split.controller.label());
-        std::fs::create_dir_all(&sub)?;
-        write_failure(&sub, &split.record, &maps[split.position].1, &split.settings, preset)?;
+    let records: Vec<&EpisodeRecord> = failing.iter().map(|(_, r)| *r).collect();
+    let mut jobs: Vec<(FailureFiles, &EpisodeRecord, &Map, &RunSettings)> = failure_files(dir, &records)
+        .into_iter()
+        .zip(&failing)
+        .map(|(files, (map, record))| (files, *record, *map, settings))
+        .collect();
+    let mut subs: Vec<ControllerKind> = outcome.split_failures.iter().map(|s| s.controller).collect();
+    subs.dedup();
+    for kind in subs {
+        let sub = dir.join(kind.label());
+        outputs.dir(&sub)?;
+        let splits: Vec<&SplitFailure> = outcome.split_failures.iter().filter(|s| s.controller == kind).collect();
+        let records: Vec<&EpisodeRecord> = splits.iter().map(|s| &s.record).collect();
+        for (files, split) in failure_files(&sub, &records).into_iter().zip(splits) {
+            jobs.push((files, &split.record, &maps[split.position].1, &split.settings));
+        }
+    }
+    let texts: Vec<_> = jobs
+        .par_iter()
+        .map(|(files, record, map, settings)| failure_texts(files, record, map, settings, preset))
+        .collect();
+    for (text, (files, ..)) in texts.into_iter().zip(&jobs) {
+        let written = text
+            .map_err(|e| OutputError::Io { path: files.map.display().to_string(), error: std::io::Error::other(e) })?;
+        for (path, contents) in written {
+            let slot = outputs.create_new(&path)?;
+            outputs.write(slot, contents.as_bytes())?;
+        }
     }
     Ok(FailuresWritten { failing: failing.len(), split: outcome.split_failures.len() })
 }

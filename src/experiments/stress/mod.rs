@@ -13,7 +13,9 @@ pub use batch::{
 };
 pub use merge::MergeError;
 pub use shard::{Shard, ShardError};
-pub use shrink::{FailureKind, replay_command, settings_of, shrink, write_failure};
+pub use shrink::{
+    FailureFiles, FailureKind, failure_files, failure_stem, failure_texts, replay_command, settings_of, shrink,
+};
 pub use summary::{
     BatchSettings, Comparison, ControllerComparison, Distribution, MapSource, PlanningCost, StressReport, Summary,
     UnloadedMap,

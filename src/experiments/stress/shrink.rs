@@ -2,6 +2,7 @@
 //! delta debugging over its obstacles).
 
 use super::EpisodeRecord;
+use crate::escape::shell_word;
 use crate::harness::{RunSettings, run_map};
 use crate::scenario::Map;
 use crate::sim::Outcome;
@@ -60,16 +61,20 @@ pub fn settings_of(record: &EpisodeRecord, batch: &RunSettings) -> RunSettings {
 }
 
 /// The command that replays `map_file` exactly: its config file (every parameter, the
-/// disturbances, tracker and selection rule included), the controller and the noise seed.
-pub fn replay_command(map_file: &str, config_file: &str, settings: &RunSettings) -> String {
+/// disturbances, tracker and selection rule included), the controller and the noise seed. The
+/// paths are quoted for the shell ([`shell_word`]), so the line can be pasted as it is.
+pub fn replay_command(map_file: &Path, config_file: &Path, settings: &RunSettings) -> String {
     format!(
-        "hybridnav run {map_file} --config {config_file} --controller {} --noise-seed {}",
+        "hybridnav run {} --config {} --controller {} --noise-seed {}",
+        shell_word(&map_file.display().to_string()),
+        shell_word(&config_file.display().to_string()),
         settings.controller.label(),
         settings.noise_seed
     )
 }
 
-/// The header written at the top of a failure file.
+/// The header written at the top of a failure file (one line each: the replay command is
+/// quoted, so it holds no newline).
 fn header(record: &EpisodeRecord, what: &str, replay: &str, preset: &str) -> String {
     format!(
         "// hybridnav stress failure ({what}): seed {}, outcome {}, verdict {}, preset {preset}\n// replay: {replay}\n",
@@ -79,39 +84,95 @@ fn header(record: &EpisodeRecord, what: &str, replay: &str, preset: &str) -> Str
     )
 }
 
-/// Writes the failure of `record` on `map` into `dir`: `seed-S-OUTCOME.ron` (for a map file,
-/// `STEM-OUTCOME.ron`), its shrunk copy `…-shrunk.ron`, and `….config.ron`, the complete configuration
-/// both ran with. Each map's header holds the exact replay command. `batch` is the batch's
-/// settings (the map's noise seed is applied here, and shrinking uses the same settings);
-/// `preset` names the preset the config was read over. Returns the two map paths.
+/// The three files of one failure: the map as it ran, its shrunk copy, and the complete
+/// configuration both ran with.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FailureFiles {
+    /// `STEM.ron`.
+    pub map: PathBuf,
+    /// `STEM-shrunk.ron`.
+    pub shrunk: PathBuf,
+    /// `STEM.config.ron`.
+    pub config: PathBuf,
+}
+
+impl FailureFiles {
+    fn in_dir(dir: &Path, stem: &str) -> Self {
+        Self {
+            map: dir.join(format!("{stem}.ron")),
+            shrunk: dir.join(format!("{stem}-shrunk.ron")),
+            config: dir.join(format!("{stem}.config.ron")),
+        }
+    }
+
+    fn all(&self) -> [&Path; 3] {
+        [&self.map, &self.shrunk, &self.config]
+    }
+}
+
+/// The stem of a failure's files: `seed-S-OUTCOME` for a generated map (`gen --seed S` rebuilds
+/// it), `STEM-OUTCOME` for a map file, its stem kept to `[A-Za-z0-9._-]` (anything else
+/// becomes `_`, so that a name can go into a header and a shell line as it is).
+pub fn failure_stem(record: &EpisodeRecord) -> String {
+    let name = record.map.as_deref().and_then(|m| Path::new(m).file_stem()).map(|s| {
+        s.to_string_lossy()
+            .chars()
+            .map(|c| if c.is_ascii_alphanumeric() || "._-".contains(c) { c } else { '_' })
+            .collect::<String>()
+    });
+    format!("{}-{}", name.unwrap_or_else(|| format!("seed-{}", record.seed)), record.outcome.label())
+}
+
+/// The files of each failure of `records` in `dir`: [`failure_stem`], with `-2`, `-3`, … added
+/// when two failures share a stem or a file of that name already exists, so that no failure
+/// overwrites another, or anything else.
+pub fn failure_files(dir: &Path, records: &[&EpisodeRecord]) -> Vec<FailureFiles> {
+    let mut taken = std::collections::HashSet::new();
+    records
+        .iter()
+        .map(|record| {
+            let stem = failure_stem(record);
+            (1..)
+                .map(|k| if k == 1 { stem.clone() } else { format!("{stem}-{k}") })
+                .map(|stem| FailureFiles::in_dir(dir, &stem))
+                .find(|files| {
+                    files.all().iter().all(|f| std::fs::symlink_metadata(f).is_err()) && taken.insert(files.map.clone())
+                })
+                .expect("some disambiguator is free")
+        })
+        .collect()
+}
+
+/// The contents of the failure of `record` on `map`, for `files`: the map and its shrunk copy,
+/// each with a header holding the exact replay command, and the complete configuration both
+/// ran with. `batch` is the batch's settings (the map's noise seed is applied here, and
+/// shrinking uses the same settings); `preset` names the preset the config was read over.
 ///
 /// # Errors
-/// The first file that cannot be written.
-pub fn write_failure(
-    dir: &Path,
+/// When a map or the config cannot be written as RON.
+pub fn failure_texts(
+    files: &FailureFiles,
     record: &EpisodeRecord,
     map: &Map,
     batch: &RunSettings,
     preset: &str,
-) -> std::io::Result<(PathBuf, PathBuf)> {
+) -> Result<[(PathBuf, String); 3], ron::Error> {
     let settings = settings_of(record, batch);
-    // A generated map is named by its seed (`gen --seed S` rebuilds it), a map file by its stem.
-    let name = record.map.as_deref().and_then(|m| Path::new(m).file_stem()).map(|s| s.to_string_lossy().into_owned());
-    let stem = format!("{}-{}", name.unwrap_or_else(|| format!("seed-{}", record.seed)), record.outcome.label());
-    let full = dir.join(format!("{stem}.ron"));
-    let small = dir.join(format!("{stem}-shrunk.ron"));
-    let config = dir.join(format!("{stem}.config.ron"));
-    let config_text = settings.config.to_ron_string().map_err(std::io::Error::other)?;
-    std::fs::write(&config, format!("// the configuration of {stem}.ron and {stem}-shrunk.ron\n{config_text}\n"))?;
-    let text = |m: &Map, file: &Path, what: &str| -> std::io::Result<String> {
-        let body = m.to_ron_string().map_err(std::io::Error::other)?;
-        let replay = replay_command(&file.display().to_string(), &config.display().to_string(), &settings);
-        Ok(format!("{}{body}\n", header(record, what, &replay, preset)))
+    let name = |p: &Path| p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let config = format!(
+        "// the configuration of {} and {}\n{}\n",
+        name(&files.map),
+        name(&files.shrunk),
+        settings.config.to_ron_string()?
+    );
+    let text = |m: &Map, file: &Path, what: &str| -> Result<String, ron::Error> {
+        let replay = replay_command(file, &files.config, &settings);
+        Ok(format!("{}{}\n", header(record, what, &replay, preset), m.to_ron_string()?))
     };
-    std::fs::write(&full, text(map, &full, "as generated")?)?;
+    let full = text(map, &files.map, "as generated")?;
     let mut shrunk = shrink(map, &settings, FailureKind::of(record));
     shrunk.name = Some(format!("{}-shrunk", map.name.as_deref().unwrap_or("map")));
     let what = format!("shrunk from {} to {} obstacles", map.obstacles.len(), shrunk.obstacles.len());
-    std::fs::write(&small, text(&shrunk, &small, &what)?)?;
-    Ok((full, small))
+    let small = text(&shrunk, &files.shrunk, &what)?;
+    Ok([(files.map.clone(), full), (files.shrunk.clone(), small), (files.config.clone(), config)])
 }

@@ -1,13 +1,11 @@
 //! `stress … --slurm N --results DIR`: the batch as a Slurm job array of N shards and a
 //! dependent merge job, printed as a bash script to submit.
 
-/// Quotes `word` for bash (single quotes; a quote inside becomes '\'').
-fn quote(word: &str) -> String {
-    format!("'{}'", word.replace('\'', r"'\''"))
-}
+use crate::escape::{shell_line, shell_word};
 
-/// The submission script for `args` (the `stress` arguments without `--slurm`/`--results`),
-/// run by `exe`, in `shards` shards writing to `results`.
+/// The submission script for `args` (the `stress` arguments without `--slurm`, `--results`
+/// and `--json`, their paths absolute), run by `exe`, in `shards` shards writing to the
+/// absolute directory `results`.
 ///
 /// Each array task runs its shard (`--shard $SLURM_ARRAY_TASK_ID/N --json`) and retries it up
 /// to three times when it fails (exit status ≥ 2; 1 means a run collided, a result). The merge
@@ -15,12 +13,17 @@ fn quote(word: &str) -> String {
 /// named by `merge` ("shards … of N are missing") instead of the merge never running.
 /// `WAIT=1 bash script` waits for the merge and returns its exit status.
 ///
+/// Every word from the user goes through [`shell_word`], and the job scripts are quoted
+/// heredocs, so nothing in a path or argument is expanded or run by the shell: the words reach
+/// `hybridnav` exactly as given.
+///
 /// # Panics
 /// When `shards` is 0.
 pub fn script(exe: &str, args: &[String], shards: usize, results: &str) -> String {
-    let stress: Vec<String> = args.iter().map(|a| quote(a)).collect();
-    let exe = quote(exe);
-    let dir = quote(results);
+    assert!(shards > 0, "a Slurm array of no shards");
+    let stress = shell_line(args);
+    let exe = shell_word(exe);
+    let dir = shell_word(results);
     let last = shards - 1;
     format!(
         r#"#!/bin/bash
@@ -29,26 +32,30 @@ pub fn script(exe: &str, args: &[String], shards: usize, results: &str) -> Strin
 set -euo pipefail
 RESULTS={dir}
 mkdir -p "$RESULTS"
-ARRAY=$(sbatch --parsable --array=0-{last} --job-name=hybridnav-stress --output="$RESULTS/shard-%a.log" <<TASK
+ARRAY=$(sbatch --parsable --array=0-{last} --job-name=hybridnav-stress --output="$RESULTS/shard-%a.log" <<'TASK'
 #!/bin/bash
+RESULTS={dir}
 for attempt in 1 2 3; do
   status=0
-  {exe} stress {stress} --shard "\$SLURM_ARRAY_TASK_ID/{shards}" --json > "$RESULTS/shard-\$SLURM_ARRAY_TASK_ID.json.part" || status=\$?
-  if [ "\$status" -le 1 ]; then
-    mv "$RESULTS/shard-\$SLURM_ARRAY_TASK_ID.json.part" "$RESULTS/shard-\$SLURM_ARRAY_TASK_ID.json"
+  {exe} stress {stress} --shard "$SLURM_ARRAY_TASK_ID/{shards}" --json > "$RESULTS/shard-$SLURM_ARRAY_TASK_ID.json.part" || status=$?
+  if [ "$status" -le 1 ]; then
+    mv "$RESULTS/shard-$SLURM_ARRAY_TASK_ID.json.part" "$RESULTS/shard-$SLURM_ARRAY_TASK_ID.json"
     exit 0
   fi
-  echo "shard \$SLURM_ARRAY_TASK_ID: attempt \$attempt failed with status \$status" >&2
+  echo "shard $SLURM_ARRAY_TASK_ID: attempt $attempt failed with status $status" >&2
 done
 exit 2
 TASK
 )
 ARRAY=${{ARRAY%%;*}}
 MERGE=$(sbatch --parsable ${{WAIT:+--wait}} --dependency=afterany:"$ARRAY" --job-name=hybridnav-merge \
-  --output="$RESULTS/merge.log" \
-  --wrap "{exe} merge $RESULTS/shard-*.json --json > $RESULTS/merged.json")
+  --output="$RESULTS/merge.log" <<'MERGE'
+#!/bin/bash
+RESULTS={dir}
+{exe} merge "$RESULTS"/shard-*.json --json > "$RESULTS/merged.json"
+MERGE
+)
 echo "submitted array $ARRAY ({shards} shards) and merge ${{MERGE%%;*}}; merged summary: $RESULTS/merged.json"
-"#,
-        stress = stress.join(" "),
+"#
     )
 }

@@ -1,7 +1,7 @@
 //! The stress summary: counts, distributions, the paired comparison, and `merge`.
 
 use super::{EpisodeRecord, Shard};
-use crate::config::Preset;
+use crate::config::{Config, Preset};
 use crate::harness::ControllerKind;
 use crate::paper::action_selection::SelectionRule;
 use crate::scenario::Density;
@@ -214,8 +214,10 @@ impl ControllerComparison {
     }
 }
 
-/// What a batch was: enough to tell whether two shard reports belong together.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+/// What a batch was: everything that can change a result, so that two shard reports belong
+/// together exactly when their settings are equal (the batch's fingerprint; `merge` names
+/// the first field that differs).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BatchSettings {
     /// Maps in the whole batch.
     pub batch_maps: usize,
@@ -236,6 +238,12 @@ pub struct BatchSettings {
     /// For a batch over map files: their count and fingerprint (`None`: generated maps).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub map_set: Option<String>,
+    /// The controllers run after the main one on the same maps (`--controllers`), in order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub other_controllers: Vec<ControllerKind>,
+    /// The effective configuration every episode ran with: the preset overlaid with
+    /// `--config`, the guidance, disturbance and tracker options applied.
+    pub config: Config,
 }
 
 /// Where a batch's maps came from (the report's `density` key).
@@ -314,6 +322,10 @@ pub struct StressReport {
     /// With `--compare`, the standard rule's episodes.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub compare_episodes: Vec<EpisodeRecord>,
+    /// With `--controllers`, the episodes of each controller after the first (the first's
+    /// are `episodes`), so that shard reports merge into the whole comparison.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub other_episodes: Vec<(ControllerKind, Vec<EpisodeRecord>)>,
     /// Maps of the set that did not load.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub unloaded: Vec<UnloadedMap>,
@@ -345,6 +357,7 @@ impl StressReport {
             compare_episodes,
             unloaded: Vec::new(),
             controllers: None,
+            other_episodes: Vec::new(),
         }
     }
 
@@ -360,7 +373,17 @@ impl StressReport {
             p.per_episode_ms = Distribution::default();
             p.share_of_wall_time = 0.0;
         }
-        for e in r.episodes.iter_mut().chain(r.compare_episodes.iter_mut()) {
+        if let Some(c) = r.controllers.as_mut() {
+            for (_, summary) in &mut c.summaries {
+                summary.controller_step_ns = Distribution::default();
+                if let Some(p) = summary.planning.as_mut() {
+                    p.per_episode_ms = Distribution::default();
+                    p.share_of_wall_time = 0.0;
+                }
+            }
+        }
+        let others = r.other_episodes.iter_mut().flat_map(|(_, e)| e.iter_mut());
+        for e in r.episodes.iter_mut().chain(r.compare_episodes.iter_mut()).chain(others) {
             e.controller_step_ns = 0.0;
             e.planning_ms = 0.0;
             e.wall_ms = 0.0;
