@@ -73,25 +73,36 @@ for _ in $(seq 100); do
 done
 sinfo -h -o "%N %t" | grep -q idle || { echo "slurm-test: the node never became idle"; tail -n 20 "$WORK"/log/*; exit 1; }
 
-ARGS=(--maps 24 --seed 7 --density dense --obstacles 25)
-"$BIN" stress "${ARGS[@]}" --slurm 3 --results "$WORK/results" > "$WORK/submit.sh"
+# A results directory a shell would misread: a space, and a command substitution that must
+# never run. Two controllers, so that the merge must keep their comparison.
+ARGS=(--maps 24 --seed 7 --density dense --obstacles 25 --controllers hybrid,fuzzy)
+RESULTS="$WORK/my results \$(touch $WORK/pwned)"
+"$BIN" stress "${ARGS[@]}" --slurm 3 --results "$RESULTS" > "$WORK/submit.sh"
 WAIT=1 bash "$WORK/submit.sh"
+[ ! -e "$WORK/pwned" ] || { echo "slurm-test: the script ran the \$(…) in --results"; exit 1; }
+[ ! -e "$WORK/my" ] || { echo "slurm-test: the script wrote to a truncated path"; exit 1; }
 "$BIN" stress "${ARGS[@]}" --json > "$WORK/single.json" || [ $? -le 1 ]
-python3 - "$WORK/results/merged.json" "$WORK/single.json" <<'PY'
+python3 - "$RESULTS/merged.json" "$WORK/single.json" <<'PY'
 import json, sys
 def deterministic(path):
     r = json.load(open(path))
     # The wall-clock figures (what StressReport::deterministic_view zeroes).
-    for key in ("episodes_per_s", "wall_time_s", "controller_step_ns", "planning"):
+    for key in ("episodes_per_s", "wall_time_s", "controller_step_ns", "planning", "world_batch", "ran_alone"):
         r.pop(key, None)
-    for e in r["episodes"]:
+    for summary in [s for _, s in (r.get("controllers") or {}).get("summaries", [])]:
+        summary.pop("controller_step_ns", None)
+        summary.pop("planning", None)
+    episodes = r["episodes"] + [e for _, es in r.get("other_episodes", []) for e in es]
+    for e in episodes:
         for key in ("controller_step_ns", "wall_ms", "planning_ms"):
             e.pop(key, None)
     return r
 merged, single = (deterministic(p) for p in sys.argv[1:3])
+if "controllers" not in merged:
+    sys.exit("slurm-test: the merge dropped the controllers' comparison")
 if merged != single:
     sys.exit("slurm-test: the merged summary differs from the single-machine run")
-print(f"slurm-test: 3-task job array + merge = single run ({merged['reached']}/{merged['maps']} reached)")
+print(f"slurm-test: 3-task job array + merge = single run ({merged['reached']}/{merged['maps']} reached, 2 controllers)")
 PY
-ls "$WORK/results"/shard-{0,1,2}.json >/dev/null
+ls "$RESULTS"/shard-{0,1,2}.json >/dev/null
 

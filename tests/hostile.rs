@@ -56,6 +56,13 @@ fn check_file(file: &Path, expect: Option<&str>) {
             let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
             assert!(v["outcome"].is_string() && v["verdict"].is_string(), "{name}: {v}");
             assert!(trace.exists() && plot.exists(), "{name}: a valid run writes its outputs");
+            let text_args: Vec<&str> = args.iter().copied().filter(|&a| a != "--json").collect();
+            let text = hybridnav(&text_args);
+            let shown = String::from_utf8_lossy(&text.stdout);
+            assert!(
+                !shown.chars().any(|c| c != '\n' && hybridnav::escape::is_control(c)),
+                "{name}: a control character reached the terminal: {shown:?}"
+            );
         }
     }
 }
