@@ -164,11 +164,13 @@ impl Outputs {
             let missing = std::io::Error::new(std::io::ErrorKind::NotFound, "its directory does not exist");
             return Err(io(path)(missing));
         }
-        let temp = tempfile::Builder::new()
-            .prefix(&format!(".{}.", name.to_string_lossy()))
-            .suffix(".part")
-            .tempfile_in(dir)
-            .map_err(|e| io(path)(without_temp_path(e)))?;
+        let prefix = format!(".{}.", name.to_string_lossy());
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(&prefix).suffix(".part");
+        // A file the user's umask shapes, like any other they write (tempfile's own is 0600).
+        #[cfg(unix)]
+        builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+        let temp = builder.tempfile_in(dir).map_err(|e| io(path)(without_temp_path(e)))?;
         self.staged.push(Staged { temp, target: absolute, replace });
         Ok(Slot(self.staged.len() - 1))
     }

@@ -93,6 +93,12 @@ fn a_failed_command_leaves_nothing_behind() {
     let out = hybridnav_in(&dir, &["run", "r.ron", "--trace", "ok.csv", "--plot", "p.svg", "--json"], &[]);
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     assert_eq!(listing(&dir), ["ok.csv", "p.svg", "r.ron"]);
+    // The outputs' mode is the umask's, as for any file the user writes (not the staging 0600).
+    let exe = env!("CARGO_BIN_EXE_hybridnav");
+    let umask = Command::new("bash").arg("-c").arg("umask 022 && exec \"$0\" run r.ron --plot q.svg").arg(exe);
+    assert_eq!(umask.current_dir(&dir).output().unwrap().status.code(), Some(0));
+    let mode = std::os::unix::fs::PermissionsExt::mode(&std::fs::metadata(dir.join("q.svg")).unwrap().permissions());
+    assert_eq!(mode & 0o777, 0o644, "mode {mode:o}");
     assert!(std::fs::read_to_string(dir.join("ok.csv")).unwrap().lines().count() > 100, "the trace is whole");
 }
 

@@ -320,7 +320,9 @@ fn task_arguments() -> Result<Vec<String>> {
         path.into_os_string().into_string().map_err(|p| anyhow::anyhow!("{}: not UTF-8", p.to_string_lossy()))
     };
     let mut out = Vec::new();
-    let mut words = std::env::args().skip_while(|a| a != "stress").skip(1);
+    // `hybridnav stress …`: the command has no options of its own, so the words of `stress`
+    // start at the third.
+    let mut words = std::env::args().skip(2);
     let mut positional_only = false;
     while let Some(word) = words.next() {
         if positional_only || !word.starts_with("--") {
