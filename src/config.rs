@@ -11,7 +11,7 @@ use crate::error::{ConfigError, LoadError, parse_ron, read_text};
 use crate::extensions::Extensions;
 use crate::guidance::{GuidanceParams, GuideSetup};
 use crate::interface::{IndexParams, IndexSetup, SensingParams};
-use crate::math::{Real, Vec2};
+use crate::math::{Real, Vec2, check_multiple};
 use crate::paper::action_selection::SelectionParams;
 use crate::paper::fuzzy::FuzzyParams;
 use crate::paper::limit_cycle::LimitCycleParams;
@@ -117,11 +117,46 @@ impl Config {
         self.dwa.validate()?;
         self.guidance.validate()?;
         self.sensing.validate()?;
-        if self.plant.time_step > self.episode.time_limit {
+        self.validate_together()
+    }
+
+    /// The values of different blocks that contradict each other.
+    fn validate_together(&self) -> Result<(), ConfigError> {
+        let (robot, plant) = (&self.robot, &self.plant);
+        if plant.time_step > self.episode.time_limit {
             return Err(ConfigError::Inconsistent("plant.time_step is longer than episode.time_limit"));
         }
-        if self.disturbance.control_period.is_some_and(|period| period < self.plant.time_step) {
-            return Err(ConfigError::Inconsistent("disturbance.control_period is shorter than plant.time_step"));
+        // NOTE: the loop runs the controller every round(period / step) steps: a period between
+        // two multiples was silently rounded (0.015 s ran at 0.02 s).
+        if let Some(period) = self.disturbance.control_period {
+            check_multiple("disturbance.control_period", period, "plant.time_step", plant.time_step)?;
+        }
+        // NOTE: a pushed contact within rapier's allowed error is a collision; beyond δ it
+        // would be one at a clearance the certificate calls clear.
+        if plant.contact_tolerance() >= self.selection.safety_margin {
+            return Err(ConfigError::Inconsistent(
+                "plant.length_unit is too large for selection.safety_margin: rapier's contact tolerance \
+                 (0.005 length units) must stay below δ",
+            ));
+        }
+        if robot.wheel_speed_max > plant.speed_cap() {
+            return Err(ConfigError::Inconsistent(
+                "robot.wheel_speed_max is above rapier's speed cap at plant.length_unit (400 length units per second)",
+            ));
+        }
+        // NOTE: beyond half a turn a step, the sampled heading cannot tell which way the robot
+        // turns (at the defaults a spin at the wheel limit turns 0.11 rad a step).
+        let wheel_base = robot.wheel_base.min(self.plant_wheel_base());
+        if 2.0 * robot.wheel_speed_max * plant.time_step / wheel_base > std::f64::consts::PI {
+            return Err(ConfigError::Inconsistent(
+                "robot.wheel_base (times 1 + disturbance.wheelbase_mismatch) is too small for robot.wheel_speed_max \
+                 and plant.time_step: a spin at the wheel limit turns more than half a turn a step",
+            ));
+        }
+        if self.extensions.rc_shrink.min_gap > self.selection.safety_margin {
+            return Err(ConfigError::Inconsistent(
+                "extensions.rc_shrink.min_gap exceeds selection.safety_margin: the shrunk Rc would exceed Rc",
+            ));
         }
         Ok(())
     }

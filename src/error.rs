@@ -53,6 +53,20 @@ pub enum MapError {
         /// The value.
         value: Real,
     },
+    /// A number of the map's `barn` block outside what BARN's worlds (and its metric) allow.
+    #[error("{field} = {value:?} is out of range (must lie in [{min:?}, {max:?}]: {why})")]
+    BarnOutOfRange {
+        /// The field, e.g. `barn.optimal_path_m`.
+        field: &'static str,
+        /// The value.
+        value: Real,
+        /// Smallest accepted.
+        min: Real,
+        /// Largest accepted.
+        max: Real,
+        /// Where the bounds come from.
+        why: &'static str,
+    },
     /// More obstacles than the tool accepts.
     #[error("{count} obstacles: at most {max} are accepted")]
     TooManyObstacles {

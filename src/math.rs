@@ -205,6 +205,18 @@ pub enum ParamError {
         /// Dotted field path.
         field: &'static str,
     },
+    /// A period that must be a whole multiple (at least once) of a step.
+    #[error("{field} must be a whole multiple of {step_field} (got {value:?} with a step of {step:?})")]
+    NotMultiple {
+        /// Dotted field path of the period.
+        field: &'static str,
+        /// The rejected period.
+        value: Real,
+        /// Dotted field path of the step.
+        step_field: &'static str,
+        /// The step.
+        step: Real,
+    },
     /// Values that are fine alone but not together.
     #[error("{0}")]
     Inconsistent(&'static str),
@@ -232,6 +244,36 @@ pub fn check_range(field: &'static str, value: Real, min: Real, max: Real) -> Re
         Ok(())
     } else {
         Err(ParamError::OutOfRange { field, value, min, max })
+    }
+}
+
+/// `Ok` when `value` is absent, or finite and in [min, max].
+pub fn check_optional_range(field: &'static str, value: Option<Real>, min: Real, max: Real) -> Result<(), ParamError> {
+    value.map_or(Ok(()), |value| check_range(field, value, min, max))
+}
+
+/// `Ok` when the count `value` is in [min, max].
+pub fn check_count(field: &'static str, value: u64, min: u64, max: u64) -> Result<(), ParamError> {
+    if (min..=max).contains(&value) {
+        Ok(())
+    } else {
+        Err(ParamError::OutOfRange { field, value: value as Real, min: min as Real, max: max as Real })
+    }
+}
+
+/// `Ok` when `value` is k·`step` for a whole k ≥ 1, within a relative 1e-9 (so that 0.03 is
+/// three steps of 0.01 although 0.03 / 0.01 is 2.9999999999999996 in f64).
+pub fn check_multiple(
+    field: &'static str,
+    value: Real,
+    step_field: &'static str,
+    step: Real,
+) -> Result<(), ParamError> {
+    let k = (value / step).round();
+    if k >= 1.0 && (value - k * step).abs() <= 1e-9 * value {
+        Ok(())
+    } else {
+        Err(ParamError::NotMultiple { field, value, step_field, step })
     }
 }
 

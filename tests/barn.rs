@@ -169,3 +169,30 @@ fn a_bad_map_in_a_directory_is_reported_by_path() {
     assert!(strict.stdout.is_empty(), "no report after a strict stop");
     assert!(String::from_utf8_lossy(&strict.stderr).contains("broken.ron:1:"));
 }
+
+/// Every number of a map's `barn` block is bounded, and refused as a map error naming the
+/// field: an optimal path of 1e308 m made BARN's metric NaN, one shorter than BARN's straight
+/// start–goal line (10 m at full size) cannot be optimal.
+#[test]
+fn barn_blocks_out_of_range_are_refused_naming_the_field() {
+    use hybridnav::error::MapError;
+    let rr = 0.035;
+    let map = hybridnav::scenario::Map::load(&root().join("maps/barn/barn-0.ron"), rr).expect("a shipped BARN map");
+    let info = map.barn.expect("BARN info");
+    assert!(map.validate(rr).is_ok());
+    for (edit, field) in [
+        (barn::BarnInfo { optimal_path_m: 1e308, ..info }, "barn.optimal_path_m"),
+        (barn::BarnInfo { optimal_path_m: 9.99 * info.scale, ..info }, "barn.optimal_path_m"),
+        (barn::BarnInfo { optimal_path_m: 5e-324, ..info }, "barn.optimal_path_m"),
+        (barn::BarnInfo { scale: 1e300, ..info }, "barn.scale"),
+        (barn::BarnInfo { scale: 1e-300, ..info }, "barn.scale"),
+        (barn::BarnInfo { world: 300, ..info }, "barn.world"),
+    ] {
+        let bad = hybridnav::scenario::Map { barn: Some(edit), ..map.clone() };
+        let err = bad.validate(rr).expect_err(field);
+        assert!(matches!(err, MapError::BarnOutOfRange { .. }) && err.to_string().contains(field), "{err}");
+    }
+    let straight =
+        hybridnav::scenario::Map { barn: Some(barn::BarnInfo { optimal_path_m: 10.0 * info.scale, ..info }), ..map };
+    assert!(straight.validate(rr).is_ok(), "the straight line itself is accepted");
+}

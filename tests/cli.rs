@@ -128,6 +128,21 @@ fn missing_file_and_bad_config_exit_2() {
     assert_eq!(out.status.code(), Some(2), "usage error");
 }
 
+/// `--control-period` between two multiples of the physics step is refused naming the field
+/// and the step (the loop rounded it: 0.015 s ran at 0.02 s); a multiple runs.
+#[test]
+fn a_control_period_between_physics_steps_is_refused() {
+    let map = map_path("paper-fig13.ron");
+    let out = hybridnav(&["run", map.to_str().unwrap(), "--control-period", "0.015", "--json"]);
+    let message = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{message}");
+    assert!(message.contains("disturbance.control_period") && message.contains("plant.time_step"), "{message}");
+    assert_eq!(message.trim().lines().count(), 1, "{message}");
+    assert!(out.stdout.is_empty(), "wrote output");
+    let out = hybridnav(&["run", map.to_str().unwrap(), "--control-period", "0.03", "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+}
+
 #[test]
 fn check_accepts_every_shipped_map() {
     for map in crate::common::shipped_maps() {

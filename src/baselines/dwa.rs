@@ -13,7 +13,7 @@
 //! centimetres. The defaults were tuned on generated sparse maps only (seed 0, 100 maps).
 
 use crate::interface::{ControlOutput, Controller, ObstacleSet};
-use crate::math::{ParamError, Pose, Real, Vec2, check_non_negative, check_positive, check_range, wrap_angle};
+use crate::math::{ParamError, Pose, Real, Vec2, check_positive, check_range, wrap_angle};
 use crate::paper::robot::{RobotParams, WheelSpeeds};
 use serde::{Deserialize, Serialize};
 
@@ -21,26 +21,27 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DwaParams {
-    /// Speed samples across the window (default 11).
+    /// Speed samples across the window (default 11, accepted 2 to 64).
     pub speed_samples: usize,
-    /// Turn-rate samples across the window (default 21).
+    /// Turn-rate samples across the window (default 21, accepted 2 to 64).
     pub turn_samples: usize,
-    /// Rollout horizon \[s\] (default 1.0).
+    /// Rollout horizon \[s\] (default 1.0, accepted 1e-3 to 100).
     pub horizon: Real,
-    /// Rollout step \[s\] (default 0.05).
+    /// Rollout step \[s\] (default 0.05; the horizon must be 1 to 1000 of them).
     pub rollout_step: Real,
-    /// Largest turn rate \[rad/s\] (default 3).
+    /// Largest turn rate \[rad/s\] (default 3, accepted 1e-6 to 1e3).
     pub max_turn_rate: Real,
-    /// Gain of the heading-to-goal cost \[1/rad\] (default 0.15).
+    /// Gain of the heading-to-goal cost \[1/rad\] (default 0.15, accepted 0 to 1e6).
     pub heading_gain: Real,
-    /// Gain of the speed cost (v_cap − v) \[s/m\] (default 1).
+    /// Gain of the speed cost (v_cap − v) \[s/m\] (default 1, accepted 0 to 1e6).
     pub speed_gain: Real,
-    /// Gain of the obstacle cost 1/clearance \[m\] (default 0.001).
+    /// Gain of the obstacle cost 1/clearance \[m\] (default 0.001, accepted 0 to 1e6).
     pub clearance_gain: Real,
-    /// Gain of the goal-distance cost on the rollout's end \[1/m\] (default 2).
+    /// Gain of the goal-distance cost on the rollout's end \[1/m\] (default 2, accepted 0 to
+    /// 1e6).
     pub goal_gain: Real,
     /// Below this speed, with the last command as slow, the robot rotates in place \[m/s\]
-    /// (default 0.001).
+    /// (default 0.001, accepted 0 to 10).
     pub stuck_speed: Real,
 }
 
@@ -65,19 +66,23 @@ impl Default for DwaParams {
 pub const MAX_SAMPLES: usize = 64;
 
 impl DwaParams {
-    /// Sample counts in [2, 64], the horizon 1 to 1000 rollout steps, gains finite and ≥ 0.
+    /// Sample counts in [2, 64], the horizon in [1e-3, 100] s and 1 to 1000 rollout steps, the
+    /// turn rate in [1e-6, 1e3] rad/s, gains in [0, 1e6], the stuck speed in [0, 10] m/s.
     pub fn validate(&self) -> Result<(), ParamError> {
         check_range("dwa.speed_samples", self.speed_samples as Real, 2.0, MAX_SAMPLES as Real)?;
         check_range("dwa.turn_samples", self.turn_samples as Real, 2.0, MAX_SAMPLES as Real)?;
         check_positive("dwa.horizon", self.horizon)?;
         check_positive("dwa.rollout_step", self.rollout_step)?;
+        // NOTE: a rollout longer than 100 s leaves any Khepera-scale scene; the ratio alone
+        // let a horizon of 1e300 s through with a step of 1e298 s.
+        check_range("dwa.horizon", self.horizon, 1e-3, 100.0)?;
         check_range("dwa.horizon", self.horizon / self.rollout_step, 1.0, 1000.0)?;
-        check_positive("dwa.max_turn_rate", self.max_turn_rate)?;
-        check_non_negative("dwa.heading_gain", self.heading_gain)?;
-        check_non_negative("dwa.speed_gain", self.speed_gain)?;
-        check_non_negative("dwa.clearance_gain", self.clearance_gain)?;
-        check_non_negative("dwa.goal_gain", self.goal_gain)?;
-        check_non_negative("dwa.stuck_speed", self.stuck_speed)
+        check_range("dwa.max_turn_rate", self.max_turn_rate, 1e-6, 1e3)?;
+        check_range("dwa.heading_gain", self.heading_gain, 0.0, 1e6)?;
+        check_range("dwa.speed_gain", self.speed_gain, 0.0, 1e6)?;
+        check_range("dwa.clearance_gain", self.clearance_gain, 0.0, 1e6)?;
+        check_range("dwa.goal_gain", self.goal_gain, 0.0, 1e6)?;
+        check_range("dwa.stuck_speed", self.stuck_speed, 0.0, 10.0)
     }
 }
 

@@ -1,7 +1,7 @@
 //! A PID path follower on the same tracking errors as the sliding-mode law: the baseline the
 //! paper compares against (§1, §5), so the comparison can be rerun.
 
-use crate::math::{ParamError, Real, check_finite};
+use crate::math::{ParamError, Real, check_range};
 use crate::paper::limit_cycle::Reference;
 use crate::paper::sliding_mode::TrackingError;
 use serde::{Deserialize, Serialize};
@@ -41,21 +41,21 @@ pub struct TrackingParams {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PidParams {
-    /// Proportional gain on xe \[1/s\] (default 4).
+    /// Proportional gain on xe \[1/s\] (default 4, accepted 0 to 1e6).
     pub kp_x: Real,
-    /// Integral gain on xe \[1/s²\] (default 0.5).
+    /// Integral gain on xe \[1/s²\] (default 0.5, accepted 0 to 1e6).
     pub ki_x: Real,
-    /// Derivative gain on xe \[–\] (default 0.05).
+    /// Derivative gain on xe \[–\] (default 0.05, accepted 0 to 1e6).
     pub kd_x: Real,
-    /// Gain on vr·ye \[rad/m²\] (default 5000).
+    /// Gain on vr·ye \[rad/m²\] (default 5000, accepted 0 to 1e8).
     pub kp_y: Real,
-    /// Proportional gain on αe \[1/s\] (default 6).
+    /// Proportional gain on αe \[1/s\] (default 6, accepted 0 to 1e6).
     pub kp_alpha: Real,
-    /// Integral gain on αe \[1/s²\] (default 0.5).
+    /// Integral gain on αe \[1/s²\] (default 0.5, accepted 0 to 1e6).
     pub ki_alpha: Real,
-    /// Derivative gain on αe \[–\] (default 0.02).
+    /// Derivative gain on αe \[–\] (default 0.02, accepted 0 to 1e6).
     pub kd_alpha: Real,
-    /// Anti-windup bound on both integrals (default 0.2).
+    /// Anti-windup bound on both integrals (default 0.2, accepted 0 to 1e3).
     pub integral_limit: Real,
 }
 
@@ -77,20 +77,23 @@ impl Default for PidParams {
 }
 
 impl TrackingParams {
-    /// Every gain finite.
+    /// Every gain in [0, 1e6] (`kp_y`, whose default is 5000, in [0, 1e8]), the integral bound
+    /// in [0, 1e3].
     pub fn validate(&self) -> Result<(), ParamError> {
+        // NOTE: a negative gain drives the error up; the upper ends are a couple of hundred
+        // times the defaults (the wheel limit saturates the command).
         let pid = &self.pid;
-        for (field, value) in [
-            ("tracking.pid.kp_x", pid.kp_x),
-            ("tracking.pid.ki_x", pid.ki_x),
-            ("tracking.pid.kd_x", pid.kd_x),
-            ("tracking.pid.kp_y", pid.kp_y),
-            ("tracking.pid.kp_alpha", pid.kp_alpha),
-            ("tracking.pid.ki_alpha", pid.ki_alpha),
-            ("tracking.pid.kd_alpha", pid.kd_alpha),
-            ("tracking.pid.integral_limit", pid.integral_limit),
+        for (field, value, max) in [
+            ("tracking.pid.kp_x", pid.kp_x, 1e6),
+            ("tracking.pid.ki_x", pid.ki_x, 1e6),
+            ("tracking.pid.kd_x", pid.kd_x, 1e6),
+            ("tracking.pid.kp_y", pid.kp_y, 1e8),
+            ("tracking.pid.kp_alpha", pid.kp_alpha, 1e6),
+            ("tracking.pid.ki_alpha", pid.ki_alpha, 1e6),
+            ("tracking.pid.kd_alpha", pid.kd_alpha, 1e6),
+            ("tracking.pid.integral_limit", pid.integral_limit, 1e3),
         ] {
-            check_finite(field, value)?;
+            check_range(field, value, 0.0, max)?;
         }
         Ok(())
     }

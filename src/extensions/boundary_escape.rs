@@ -56,7 +56,7 @@
 //! hit waits for it.
 
 use crate::interface::ObstacleSet;
-use crate::math::{ParamError, Real, Vec2, check_positive};
+use crate::math::{ParamError, Real, Vec2, check_range};
 use crate::paper::action_selection::SelectionRule;
 use crate::paper::limit_cycle::{Direction, LimitCycle};
 use serde::{Deserialize, Serialize};
@@ -67,11 +67,13 @@ use serde::{Deserialize, Serialize};
 pub struct BoundaryEscape {
     /// On in the `hybridnav` preset, off in `paper`.
     pub enabled: bool,
-    /// Avoidance time without progress before following \[s\] (default 8).
+    /// Avoidance time without progress before following \[s\] (default 8, accepted 1e-5 to 1e5).
     pub after: Real,
-    /// Progress that counts, towards the target and for the leave rule \[m\] (default 0.01).
+    /// Progress that counts, towards the target and for the leave rule \[m\] (default 0.01,
+    /// accepted 1e-6 to 1e6).
     pub min_progress: Real,
-    /// How far the virtual target may lead the robot, in radii of its circle (default 0.2):
+    /// How far the virtual target may lead the robot, in radii of its circle (default 0.2,
+    /// accepted 1e-6 to 1e9, where 1e9 is no limit):
     /// it slows from half of this and stops at it, so that a robot held back does not lose it.
     pub max_lead: Real,
 }
@@ -83,12 +85,14 @@ impl Default for BoundaryEscape {
 }
 
 impl BoundaryEscape {
-    /// `after`, `min_progress` and `max_lead` > 0 (a zero progress would allow endless leaves),
-    /// finite.
+    /// `after` in [1e-5, 1e5] s, `min_progress` in [1e-6, 1e6] m (a zero progress would allow
+    /// endless leaves), `max_lead` in [1e-6, 1e9].
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_positive("extensions.boundary_escape.after", self.after)?;
-        check_positive("extensions.boundary_escape.max_lead", self.max_lead)?;
-        check_positive("extensions.boundary_escape.min_progress", self.min_progress)
+        // NOTE: times within the episode's limit (1e5 s) and no shorter than the least step;
+        // distances within the maps' extent.
+        check_range("extensions.boundary_escape.after", self.after, 1e-5, 1e5)?;
+        check_range("extensions.boundary_escape.max_lead", self.max_lead, 1e-6, 1e9)?;
+        check_range("extensions.boundary_escape.min_progress", self.min_progress, 1e-6, 1e6)
     }
 }
 

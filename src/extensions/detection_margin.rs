@@ -5,7 +5,7 @@
 //! more than δ. It changes nothing under `proposed`. Measured effect: see the ablation table
 //! in docs/extensions.md (the `standard` rows). Off: `extensions.detection_margin.enabled: false`.
 
-use crate::math::{ParamError, Real, check_non_negative};
+use crate::math::{ParamError, Real, check_range};
 use crate::paper::action_selection::PAPER_DETECTION_MARGIN;
 use serde::{Deserialize, Serialize};
 
@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 pub struct DetectionMargin {
     /// On in the `hybridnav` preset, off in `paper`.
     pub enabled: bool,
-    /// ξ \[m\] (default 0.03); larger hands over earlier.
+    /// ξ \[m\] (default 0.03, accepted 0 to 10); larger hands over earlier.
     pub margin: Real,
 }
 
@@ -26,9 +26,9 @@ impl Default for DetectionMargin {
 }
 
 impl DetectionMargin {
-    /// ξ finite and ≥ 0.
+    /// ξ in [0, 10] m.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_non_negative("extensions.detection_margin.margin", self.margin)
+        check_range("extensions.detection_margin.margin", self.margin, 0.0, 10.0)
     }
 
     /// ξ when on, the paper's 0 when off.

@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 pub struct FarFieldTurning {
     /// On in the `hybridnav` preset, off in `paper`.
     pub enabled: bool,
-    /// Bearing φ_full \[rad\] (default π/3) at and beyond which the distance input is capped
+    /// Bearing φ_full \[rad\] (default π/3, accepted 1e-6 to π) at and beyond which the distance input is capped
     /// at the L centre; smaller turns harder at smaller bearings.
     pub full_turn_bearing: Real,
 }

@@ -6,7 +6,7 @@
 //! target outside every circle, so this acts on dense maps only. Measured effect: see the
 //! ablation table in docs/extensions.md. Off: `extensions.rc_shrink.enabled: false`.
 
-use crate::math::{ParamError, Real, Vec2, check_non_negative};
+use crate::math::{ParamError, Real, Vec2, check_range};
 use crate::scenario::Obstacle;
 use serde::{Deserialize, Serialize};
 
@@ -17,7 +17,8 @@ pub struct RcShrink {
     /// On in the `hybridnav` preset, off in `paper`.
     pub enabled: bool,
     /// The shrunk Rc stays at least this far outside the body contact Rr + Ro \[m\] (default
-    /// 5e-5).
+    /// 5e-5, accepted 0 to 10 and at most `selection.safety_margin`, so that the shrunk Rc
+    /// never exceeds Rc).
     pub min_gap: Real,
 }
 
@@ -28,9 +29,9 @@ impl Default for RcShrink {
 }
 
 impl RcShrink {
-    /// The gap finite and ≥ 0.
+    /// The gap in [0, 10] m (its bound by δ is checked with the whole config).
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_non_negative("extensions.rc_shrink.min_gap", self.min_gap)
+        check_range("extensions.rc_shrink.min_gap", self.min_gap, 0.0, 10.0)
     }
 
     /// Rc = Rr + Ro + δ for `disc`, shrunk as above when on and `target` lies inside it

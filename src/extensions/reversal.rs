@@ -8,7 +8,7 @@
 //! effect: see the ablation table in docs/extensions.md. Off: `extensions.reversal.enabled:
 //! false`.
 
-use crate::math::{ParamError, Real, Vec2, check_non_negative, check_positive};
+use crate::math::{ParamError, Real, Vec2, check_range};
 use serde::{Deserialize, Serialize};
 
 /// Switch, window and progress threshold.
@@ -17,10 +17,10 @@ use serde::{Deserialize, Serialize};
 pub struct Reversal {
     /// On in the `hybridnav` preset, off in `paper`.
     pub enabled: bool,
-    /// Avoidance time without progress before reversing \[s\] (default 12); shorter gives up
-    /// on an arc sooner.
+    /// Avoidance time without progress before reversing \[s\] (default 12, accepted 1e-5 to
+    /// 1e5); shorter gives up on an arc sooner.
     pub after: Real,
-    /// Progress towards the target that counts \[m\] (default 0.01).
+    /// Progress towards the target that counts \[m\] (default 0.01, accepted 0 to 1e6).
     pub min_progress: Real,
 }
 
@@ -31,10 +31,10 @@ impl Default for Reversal {
 }
 
 impl Reversal {
-    /// `after` > 0, `min_progress` ≥ 0, both finite.
+    /// `after` in [1e-5, 1e5] s, `min_progress` in [0, 1e6] m.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_positive("extensions.reversal.after", self.after)?;
-        check_non_negative("extensions.reversal.min_progress", self.min_progress)
+        check_range("extensions.reversal.after", self.after, 1e-5, 1e5)?;
+        check_range("extensions.reversal.min_progress", self.min_progress, 0.0, 1e6)
     }
 }
 

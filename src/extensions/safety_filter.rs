@@ -23,7 +23,7 @@
 //! commands sent). For τ → 0 it is the first-order barrier.
 
 use crate::interface::SpatialGrid;
-use crate::math::{ParamError, Real, Vec2, check_non_negative, check_positive, l1_norm, rounding_allowance};
+use crate::math::{ParamError, Real, Vec2, check_optional_range, check_range, l1_norm, rounding_allowance};
 use crate::paper::robot::WheelSpeeds;
 use crate::scenario::Obstacle;
 use crate::scenario::clearance_scale;
@@ -35,11 +35,13 @@ use serde::{Deserialize, Serialize};
 pub struct SafetyFilterParams {
     /// On in the `hybridnav` preset, off in `paper`.
     pub enabled: bool,
-    /// Clearance floor ε \[m\] (default 0.0005): the clearance never crosses it.
+    /// Clearance floor ε \[m\] (default 0.0005, accepted 0 to 10): the clearance never crosses it.
     pub floor: Real,
-    /// Rate α \[1/s\] (default 5): clearance may shrink at most at α·(c − ε); larger brakes later.
+    /// Rate α \[1/s\] (default 5, accepted 1e-6 to 1e6): clearance may shrink at most at
+    /// α·(c − ε); larger brakes later.
     pub rate: Real,
-    /// Actuator time constant τ the filter accounts for \[s\]: `None` (default) takes the
+    /// Actuator time constant τ the filter accounts for \[s\] (accepted 0 to 10, as
+    /// `disturbance.actuator_lag`): `None` (default) takes the
     /// configured `disturbance.actuator_lag` as known; `Some(0.0)` ignores any lag.
     pub actuator_lag: Option<Real>,
 }
@@ -51,14 +53,11 @@ impl Default for SafetyFilterParams {
 }
 
 impl SafetyFilterParams {
-    /// ε finite and ≥ 0, α finite and > 0.
+    /// ε in [0, 10] m, α in [1e-6, 1e6] 1/s, τ (when given) in [0, 10] s.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_non_negative("extensions.safety_filter.floor", self.floor)?;
-        check_positive("extensions.safety_filter.rate", self.rate)?;
-        if let Some(lag) = self.actuator_lag {
-            check_non_negative("extensions.safety_filter.actuator_lag", lag)?;
-        }
-        Ok(())
+        check_range("extensions.safety_filter.floor", self.floor, 0.0, 10.0)?;
+        check_range("extensions.safety_filter.rate", self.rate, 1e-6, 1e6)?;
+        check_optional_range("extensions.safety_filter.actuator_lag", self.actuator_lag, 0.0, 10.0)
     }
 
     /// τ the filter accounts for, given the plant's configured lag.

@@ -7,7 +7,7 @@
 //! takes over only when the robot is `hysteresis` deeper inside its circle. Measured effect:
 //! see the ablation table in docs/extensions.md. Off: `extensions.urgency.enabled: false`.
 
-use crate::math::{ParamError, Real, Vec2, check_non_negative};
+use crate::math::{ParamError, Real, Vec2, check_range};
 use serde::{Deserialize, Serialize};
 
 /// Switch and hand-over hysteresis.
@@ -17,7 +17,7 @@ pub struct Urgency {
     /// On in the `hybridnav` preset, off in `paper`.
     pub enabled: bool,
     /// How much deeper another urgent obstacle must be before the active one is dropped \[m\]
-    /// (default 0.002); 0 hands over at once.
+    /// (default 0.002, accepted 0 to 10); 0 hands over at once.
     pub hysteresis: Real,
 }
 
@@ -28,9 +28,9 @@ impl Default for Urgency {
 }
 
 impl Urgency {
-    /// The hysteresis finite and ≥ 0.
+    /// The hysteresis in [0, 10] m.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_non_negative("extensions.urgency.hysteresis", self.hysteresis)
+        check_range("extensions.urgency.hysteresis", self.hysteresis, 0.0, 10.0)
     }
 }
 

@@ -40,7 +40,7 @@ pub use path::Polyline;
 pub use tangent_graph::{DEFAULT_BUDGET, NoPlan, Piece, PlannedPath, TangentGraph};
 
 use crate::interface::{IndexSetup, ObstacleSet};
-use crate::math::{ParamError, Pose, Real, Vec2, check_non_negative, check_positive, check_range, wrap_angle};
+use crate::math::{ParamError, Pose, Real, Vec2, check_count, check_range, wrap_angle};
 use crate::scenario::Map;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
@@ -73,18 +73,21 @@ impl GuidanceMode {
 pub struct GuidanceParams {
     /// `none` (default) or `roadmap`.
     pub mode: GuidanceMode,
-    /// How far along the path ahead of the robot the carrot sits at most \[m\]: halved while
-    /// a grown disc hides it from the robot.
+    /// How far along the path ahead of the robot the carrot sits at most \[m\] (default 0.4,
+    /// accepted `min_look_ahead` to 1e6): halved while a grown disc hides it from the robot.
     pub look_ahead: Real,
-    /// The carrot's least look-ahead, kept even when hidden \[m\].
+    /// The carrot's least look-ahead, kept even when hidden \[m\] (default 0.1, accepted 1e-6
+    /// to 1e6).
     pub min_look_ahead: Real,
-    /// Clearance the plan keeps beyond δ \[m\].
+    /// Clearance the plan keeps beyond δ \[m\] (default 0, accepted 0 to 10).
     pub margin: Real,
-    /// Replan when the robot is farther than this from the path \[m\].
+    /// Replan when the robot is farther than this from the path \[m\] (default 0.05, accepted
+    /// 1e-6 to 1e6).
     pub replan_distance: Real,
-    /// Replan after this long without progress along the path \[s\].
+    /// Replan after this long without progress along the path \[s\] (default 5, accepted 1e-5
+    /// to 1e5).
     pub replan_after: Real,
-    /// Most replans in one episode.
+    /// Most replans in one episode (default 20, accepted 0 to 1e6).
     pub max_replans: u32,
     /// A carrot behind the robot (bearing beyond ±90°) is moved out along its ray to the
     /// centre of the fuzzy L distance set, so that the attraction turns round towards it as it
@@ -92,7 +95,7 @@ pub struct GuidanceParams {
     pub turn_behind: bool,
     /// Most work one plan does: disc pairs examined (a ring costs one per disc of the map) plus
     /// grid cells walked by segment tests. Past it the plan is undecided and the run goes on
-    /// reactive.
+    /// reactive. Default 5·10⁷, accepted 1 to 10¹².
     pub budget: u64,
 }
 
@@ -113,17 +116,19 @@ impl Default for GuidanceParams {
 }
 
 impl GuidanceParams {
-    /// Distances and times finite and > 0, margin ≥ 0.
+    /// Look-aheads and the replan distance in [1e-6, 1e6] m (the maps' extent), the margin
+    /// in [0, 10] m (δ's range), the replan time in [1e-5, 1e5] s, at most 10⁶ replans, a
+    /// budget of 1 to 10¹².
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_positive("guidance.min_look_ahead", self.min_look_ahead)?;
+        check_range("guidance.min_look_ahead", self.min_look_ahead, 1e-6, 1e6)?;
         check_range("guidance.look_ahead", self.look_ahead, self.min_look_ahead, 1e6)?;
-        check_non_negative("guidance.margin", self.margin)?;
-        check_positive("guidance.replan_distance", self.replan_distance)?;
-        check_positive("guidance.replan_after", self.replan_after)?;
-        if self.budget == 0 {
-            return Err(ParamError::NotPositive { field: "guidance.budget", value: 0.0 });
-        }
-        Ok(())
+        check_range("guidance.margin", self.margin, 0.0, 10.0)?;
+        check_range("guidance.replan_distance", self.replan_distance, 1e-6, 1e6)?;
+        check_range("guidance.replan_after", self.replan_after, 1e-5, 1e5)?;
+        // NOTE: a plan's work is bounded by the budget: 10¹² is hours of planning, where the
+        // default 5·10⁷ is well under a second on the densest shipped maps.
+        check_count("guidance.max_replans", self.max_replans.into(), 0, 1_000_000)?;
+        check_count("guidance.budget", self.budget, 1, 1_000_000_000_000)
     }
 }
 

@@ -2,7 +2,7 @@
 //! among the annoying ones. The per-map index that applies them fast is
 //! `crate::interface::ObstacleSet`.
 
-use crate::math::{ParamError, Real, Vec2, check_positive};
+use crate::math::{ParamError, Real, Vec2, check_range};
 use serde::{Deserialize, Serialize};
 
 /// The annoyance rule.
@@ -33,8 +33,8 @@ impl SelectionRule {
 pub struct SelectionParams {
     /// Which obstacles are annoying: `proposed` (D ≤ Rc, default) or `standard` (Dro ≤ Rc).
     pub rule: SelectionRule,
-    /// Safety margin δ of Rc = Rr + Ro + δ \[m\] (default 0.01); larger orbits wider and
-    /// certifies against a wider band.
+    /// Safety margin δ of Rc = Rr + Ro + δ \[m\] (default 0.01, accepted 1e-6 to 10); larger
+    /// orbits wider and certifies against a wider band.
     pub safety_margin: Real,
 }
 
@@ -45,9 +45,9 @@ impl Default for SelectionParams {
 }
 
 impl SelectionParams {
-    /// δ finite and > 0.
+    /// δ in [1e-6, 10] m (the robot's own scale, as `robot.body_radius`).
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_positive("selection.safety_margin", self.safety_margin)
+        check_range("selection.safety_margin", self.safety_margin, 1e-6, 10.0)
     }
 }
 

@@ -1,7 +1,7 @@
 //! The limit-cycle trajectory around an obstacle, eq. (7)–(9) (§4.2.1), in the dimensionless
 //! form of SPEC §4.
 
-use crate::math::{ParamError, Real, Vec2, check_positive, cross, in_heading_frame};
+use crate::math::{ParamError, Real, Vec2, check_optional_range, check_range, cross, in_heading_frame};
 use serde::{Deserialize, Serialize};
 
 /// The limit cycle in dimensionless form (SPEC §4).
@@ -9,10 +9,10 @@ use serde::{Deserialize, Serialize};
 #[serde(default, deny_unknown_fields)]
 pub struct LimitCycleParams {
     /// Cruise speed v_ref on the circle, and the cap on the reference speed \[m/s\] (default
-    /// 0.10); faster orbits leave less time to converge onto the circle.
+    /// 0.10, accepted 1e-6 to 10); faster orbits leave less time to converge onto the circle.
     pub cruise_speed: Real,
-    /// Angular rate ω0 \[rad/s\]; `None` (default) means ω0 = v_ref / Rc for each obstacle, so
-    /// that every orbit runs at v_ref.
+    /// Angular rate ω0 \[rad/s\] (accepted 1e-6 to 1e3); `None` (default) means ω0 = v_ref / Rc
+    /// for each obstacle, so that every orbit runs at v_ref.
     pub omega0: Option<Real>,
 }
 
@@ -23,13 +23,11 @@ impl Default for LimitCycleParams {
 }
 
 impl LimitCycleParams {
-    /// v_ref and ω0 (when given) finite and > 0.
+    /// v_ref in [1e-6, 10] m/s (the range of `robot.wheel_speed_max`), ω0 (when given) in
+    /// [1e-6, 1e3] rad/s.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_positive("limit_cycle.cruise_speed", self.cruise_speed)?;
-        if let Some(omega0) = self.omega0 {
-            check_positive("limit_cycle.omega0", omega0)?;
-        }
-        Ok(())
+        check_range("limit_cycle.cruise_speed", self.cruise_speed, 1e-6, 10.0)?;
+        check_optional_range("limit_cycle.omega0", self.omega0, 1e-6, 1e3)
     }
 }
 

@@ -1,22 +1,25 @@
 //! The differential-drive robot (Khepera II), eq. (1), and wheel saturation (SPEC §1).
 
-use crate::math::{ParamError, Pose, Real, check_positive, wrap_angle};
+use crate::math::{ParamError, Pose, Real, check_range, wrap_angle};
 use serde::{Deserialize, Serialize};
 
 /// Khepera II geometry and wheel limits (SPEC §1).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RobotParams {
-    /// Body radius Rr \[m\] (default 0.035); enters every Rc = Rr + Ro + δ.
+    /// Body radius Rr \[m\] (default 0.035, accepted 1e-6 to 10); enters every Rc = Rr + Ro + δ.
     pub body_radius: Real,
-    /// Wheel base L of eq. (1) \[m\] (default 0.053); larger turns slower for the same wheels.
+    /// Wheel base L of eq. (1) \[m\] (default 0.053, accepted 1e-6 to 10); larger turns slower
+    /// for the same wheels.
     pub wheel_base: Real,
-    /// Wheel radius \[m\] (default 0.008; informative, wheel speeds are ground speeds).
+    /// Wheel radius \[m\] (default 0.008, accepted 1e-6 to 10; informative, wheel speeds are
+    /// ground speeds).
     pub wheel_radius: Real,
-    /// Operating wheel speed limit \[m/s\] (default 0.30); both wheels scale together when one
-    /// exceeds it.
+    /// Operating wheel speed limit \[m/s\] (default 0.30, accepted 1e-6 to 10); both wheels
+    /// scale together when one exceeds it.
     pub wheel_speed_max: Real,
-    /// Navigation speed scale v_nav \[m/s\] (default 0.20): the value of the consequent VL.
+    /// Navigation speed scale v_nav \[m/s\] (default 0.20, accepted 1e-6 to 10): the value of
+    /// the consequent VL.
     pub nav_speed: Real,
 }
 
@@ -28,13 +31,22 @@ impl Default for RobotParams {
 }
 
 impl RobotParams {
-    /// Every length and speed finite and > 0.
+    /// Every length in [1e-6, 10] m, every speed in [1e-6, 10] m/s.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_positive("robot.body_radius", self.body_radius)?;
-        check_positive("robot.wheel_base", self.wheel_base)?;
-        check_positive("robot.wheel_radius", self.wheel_radius)?;
-        check_positive("robot.wheel_speed_max", self.wheel_speed_max)?;
-        check_positive("robot.nav_speed", self.nav_speed)
+        // NOTE: a micrometre to 10 m (a robot 20 m across, BARN worlds scaled to it stay within
+        // the maps' 1e6 m extent) and up to 10 m/s (ten times the Khepera II's hardware limit):
+        // beyond them the body dwarfs any map, and a wheel base of 1e-300 m makes the turn rate
+        // (VR − VL)/L overflow.
+        for (field, value) in [
+            ("robot.body_radius", self.body_radius),
+            ("robot.wheel_base", self.wheel_base),
+            ("robot.wheel_radius", self.wheel_radius),
+            ("robot.wheel_speed_max", self.wheel_speed_max),
+            ("robot.nav_speed", self.nav_speed),
+        ] {
+            check_range(field, value, 1e-6, 10.0)?;
+        }
+        Ok(())
     }
 }
 

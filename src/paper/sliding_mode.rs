@@ -1,6 +1,6 @@
 //! Sliding-mode path following of the limit cycle, eq. (10)–(21) (§4.2.2).
 
-use crate::math::{ParamError, Pose, Real, Vec2, angle_of, atan, check_positive, in_heading_frame, wrap_angle};
+use crate::math::{ParamError, Pose, Real, Vec2, angle_of, atan, check_range, in_heading_frame, wrap_angle};
 use crate::paper::limit_cycle::{Reference, STILL_SPEED};
 use serde::{Deserialize, Serialize};
 
@@ -8,14 +8,16 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SlidingModeParams {
-    /// Reaching gain k1 of s1 = xe, eq. (19) \[m/s\] (default 0.1); larger closes xe faster.
+    /// Reaching gain k1 of s1 = xe, eq. (19) \[m/s\] (default 0.1, accepted 1e-6 to 1e3);
+    /// larger closes xe faster.
     pub k1: Real,
-    /// Reaching gain k2 of s2 = αe + γ, eq. (19) \[rad/s\] (default 5); larger turns onto the
-    /// reference heading faster.
+    /// Reaching gain k2 of s2 = αe + γ, eq. (19) \[rad/s\] (default 5, accepted 1e-6 to 1e4);
+    /// larger turns onto the reference heading faster.
     pub k2: Real,
-    /// Boundary-layer width Φ1 of sat(s1/Φ1), eq. (19) \[m\] (default 0.01).
+    /// Boundary-layer width Φ1 of sat(s1/Φ1), eq. (19) \[m\] (default 0.01, accepted 1e-6 to 10).
     pub phi1: Real,
-    /// Boundary-layer width Φ2 of sat(s2/Φ2), eq. (19) \[rad\] (default 0.05).
+    /// Boundary-layer width Φ2 of sat(s2/Φ2), eq. (19) \[rad\] (default 0.05, accepted 1e-6 to
+    /// 10).
     pub phi2: Real,
     /// Solve eq. (20) exactly for w (divide by 1 + xe·∂γ/∂ye) instead of the paper's eq. (21)
     /// (default false: the paper's form).
@@ -33,12 +35,15 @@ impl Default for SlidingModeParams {
 }
 
 impl SlidingModeParams {
-    /// Gains and layers finite and > 0.
+    /// k1 in [1e-6, 1e3] m/s, k2 in [1e-6, 1e4] rad/s, Φ1 in [1e-6, 10] m, Φ2 in [1e-6, 10] rad.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_positive("sliding_mode.k1", self.k1)?;
-        check_positive("sliding_mode.k2", self.k2)?;
-        check_positive("sliding_mode.phi1", self.phi1)?;
-        check_positive("sliding_mode.phi2", self.phi2)
+        // NOTE: gains a thousand times the defaults and more (the wheel limit saturates the
+        // command anyway); layers from a micrometre (a micro-radian) to beyond any error the
+        // circle leaves (|s2| ≤ 3π/2).
+        check_range("sliding_mode.k1", self.k1, 1e-6, 1e3)?;
+        check_range("sliding_mode.k2", self.k2, 1e-6, 1e4)?;
+        check_range("sliding_mode.phi1", self.phi1, 1e-6, 10.0)?;
+        check_range("sliding_mode.phi2", self.phi2, 1e-6, 10.0)
     }
 }
 

@@ -6,6 +6,7 @@
 //! robot (body radius Rr) stands to the cylinders as a disc of `robot_radius` (default the
 //! Jackal's half width, 0.215 m) stands to them at full size.
 
+use crate::error::MapError;
 use crate::math::{Pose, Real};
 use crate::scenario::{Map, Obstacle, Point};
 use serde::{Deserialize, Serialize};
@@ -17,7 +18,16 @@ pub const GOAL: (Real, Real) = (-2.25, 13.0);
 /// The Jackal's half width \[m\]: the default robot radius of the import.
 pub const JACKAL_HALF_WIDTH: Real = 0.215;
 
-/// What an imported map keeps of its BARN world (the map file's optional `barn` field).
+/// BARN's worlds are numbered 0 to 299.
+pub const LAST_WORLD: usize = 299;
+
+/// The longest optimal path accepted at full size \[m\]: BARN's arena is 4.5 m × 15 m (its
+/// paths run 10 to 30 m); 10 km leaves room for any world of its kind.
+pub const MAX_OPTIMAL_FULL_M: Real = 1e4;
+
+/// What an imported map keeps of its BARN world (the map file's optional `barn` field). Its
+/// bounds ([`BarnInfo::validate`]): `world` 0 to 299, `scale` 1e-6 to 1e4, `optimal_path_m`
+/// from 10 m (BARN's straight start–goal line) to 10 km at full size, times `scale`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BarnInfo {
@@ -29,6 +39,32 @@ pub struct BarnInfo {
     /// BARN's optimal path length, scaled \[m\] (start → `path_N.npy` cells → goal).
     #[serde(deserialize_with = "crate::math::positive_number")]
     pub optimal_path_m: Real,
+}
+
+impl BarnInfo {
+    /// `world` one of BARN's ([`LAST_WORLD`]), `scale` in [1e-6, 1e4], and `optimal_path_m`
+    /// at full size (÷ `scale`) from BARN's straight start–goal distance, 10 m (less 1e-9 of
+    /// it, for rounding), to [`MAX_OPTIMAL_FULL_M`]: BARN's metric divides by it and by the
+    /// robot's top speed, and stays finite.
+    ///
+    /// # Errors
+    /// [`MapError::BarnOutOfRange`] naming the first field out of range.
+    pub fn validate(&self) -> Result<(), MapError> {
+        let check = |field, value: Real, min: Real, max: Real, why| {
+            if value.is_finite() && (min..=max).contains(&value) {
+                Ok(())
+            } else {
+                Err(MapError::BarnOutOfRange { field, value, min, max, why })
+            }
+        };
+        check("barn.world", self.world as Real, 0.0, LAST_WORLD as Real, "BARN's 300 worlds")?;
+        // NOTE: a robot a million times smaller to ten thousand times larger than the disc
+        // that plays it in BARN; the scaled world stays within the maps' extent.
+        check("barn.scale", self.scale, 1e-6, 1e4, "map metres per BARN metre")?;
+        let straight = (GOAL.0 - START.x).hypot(GOAL.1 - START.y);
+        let (min, max) = (straight * (1.0 - 1e-9) * self.scale, MAX_OPTIMAL_FULL_M * self.scale);
+        check("barn.optimal_path_m", self.optimal_path_m, min, max, "10 m to 10 km at full size, times barn.scale")
+    }
 }
 
 /// A BARN file the importer cannot use; names the file, the element and the problem.

@@ -75,8 +75,9 @@ fn check_extent(field: &'static str, index: Option<usize>, value: Real) -> Resul
 
 impl Map {
     /// Checks what parsing cannot (and, for maps built in code, what it can): every number
-    /// finite and within ±[`MAX_EXTENT`], radii > 0, the robot's body (radius `body_radius`) at
-    /// the start and the target point outside every obstacle, the obstacle count bounded.
+    /// finite and within ±[`MAX_EXTENT`], radii > 0, the `barn` block within its bounds
+    /// ([`crate::scenario::barn::BarnInfo::validate`]), the robot's body (radius `body_radius`)
+    /// at the start and the target point outside every obstacle, the obstacle count bounded.
     pub fn validate(&self, body_radius: Real) -> Result<(), MapError> {
         if self.obstacles.len() > MAX_OBSTACLES {
             return Err(MapError::TooManyObstacles { count: self.obstacles.len(), max: MAX_OBSTACLES });
@@ -100,6 +101,9 @@ impl Map {
             if o.radius <= 0.0 {
                 return Err(MapError::OutOfRange { field: "radius", index: Some(index), value: o.radius });
             }
+        }
+        if let Some(barn) = &self.barn {
+            barn.validate()?;
         }
         for (index, o) in self.obstacles.iter().enumerate() {
             let (ox, oy, radius) = (o.x, o.y, o.radius);

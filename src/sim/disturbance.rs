@@ -2,7 +2,7 @@
 //! all seeded): wheel noise and bias, actuator lag, pose measurement noise. The wheel-base
 //! mismatch is applied by the plants, the control period by the episode loop.
 
-use crate::math::{ParamError, check_finite, check_non_negative, check_positive};
+use crate::math::{ParamError, check_positive, check_range};
 use crate::math::{Pose, Real};
 use crate::paper::robot::WheelSpeeds;
 use rand_chacha::ChaCha8Rng;
@@ -13,33 +13,39 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(default, deny_unknown_fields)]
 pub struct DisturbanceParams {
-    /// Gaussian wheel noise, σ as a fraction of the command, drawn each physics step.
+    /// Gaussian wheel noise, σ as a fraction of the command, drawn each physics step (accepted
+    /// 0 to 10).
     pub wheel_noise: Real,
-    /// Constant bias of the right wheel, as a fraction of its command.
+    /// Constant bias of the right wheel, as a fraction of its command (accepted −1 to 1: from a
+    /// dead wheel to one twice as fast).
     pub wheel_bias: Real,
-    /// The plant's wheel base is (1 + this) × the controller's.
+    /// The plant's wheel base is (1 + this) × the controller's (accepted −0.9 to 10).
     pub wheelbase_mismatch: Real,
-    /// First-order actuator lag τ \[s\].
+    /// First-order actuator lag τ \[s\] (accepted 0 to 10).
     pub actuator_lag: Real,
-    /// Gaussian noise on the measured position, σ \[m\].
+    /// Gaussian noise on the measured position, σ \[m\] (accepted 0 to 10).
     pub pose_noise: Real,
-    /// Control period \[s\] (a multiple of the physics step; `None` = every step).
+    /// Control period \[s\] (accepted up to 10, a whole multiple of `plant.time_step`; `None` =
+    /// every step).
     pub control_period: Option<Real>,
 }
 
 impl DisturbanceParams {
-    /// Noise, lag and period ≥ 0, bias finite, mismatch > −1.
+    /// Noise in [0, 10] (σ, a fraction), lag in [0, 10] s, pose noise in [0, 10] m, bias in
+    /// [−1, 1], mismatch in [−0.9, 10], period in (0, 10] s (a multiple of the physics step:
+    /// checked with the whole config).
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_non_negative("disturbance.wheel_noise", self.wheel_noise)?;
-        check_non_negative("disturbance.actuator_lag", self.actuator_lag)?;
-        check_non_negative("disturbance.pose_noise", self.pose_noise)?;
-        check_finite("disturbance.wheel_bias", self.wheel_bias)?;
-        check_finite("disturbance.wheelbase_mismatch", self.wheelbase_mismatch)?;
-        if self.wheelbase_mismatch <= -1.0 {
-            return Err(ParamError::Inconsistent("disturbance.wheelbase_mismatch must be > -1"));
-        }
+        // NOTE: ten times the largest levels the sweeps measure (docs/experiments.md); a bias
+        // below −1 turns the right wheel backwards, a mismatch of −0.9 leaves the plant a
+        // tenth of the controller's wheel base (at −1 none).
+        check_range("disturbance.wheel_noise", self.wheel_noise, 0.0, 10.0)?;
+        check_range("disturbance.actuator_lag", self.actuator_lag, 0.0, 10.0)?;
+        check_range("disturbance.pose_noise", self.pose_noise, 0.0, 10.0)?;
+        check_range("disturbance.wheel_bias", self.wheel_bias, -1.0, 1.0)?;
+        check_range("disturbance.wheelbase_mismatch", self.wheelbase_mismatch, -0.9, 10.0)?;
         if let Some(period) = self.control_period {
             check_positive("disturbance.control_period", period)?;
+            check_range("disturbance.control_period", period, 0.0, 10.0)?;
         }
         Ok(())
     }

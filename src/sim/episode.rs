@@ -1,7 +1,7 @@
 //! The closed loop (Figure 2) and its outcome (SPEC §7). Outcomes are values, not errors.
 
 use crate::interface::{ControlOutput, Controller};
-use crate::math::{ParamError, check_finite, check_positive, check_range};
+use crate::math::{ParamError, check_positive, check_range};
 use crate::math::{Pose, Real};
 use crate::scenario::Map;
 use crate::sim::SimParams;
@@ -15,14 +15,16 @@ use std::time::Instant;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct EpisodeParams {
-    /// The target is reached when d ≤ this \[m\].
+    /// The target is reached when d ≤ this \[m\] (default 0.005, accepted 1e-6 to 1e6).
     pub goal_tolerance: Real,
-    /// Simulated time limit \[s\].
+    /// Simulated time limit \[s\] (default 120, accepted up to 1e5, and at least
+    /// `plant.time_step`).
     pub time_limit: Real,
     /// The run is stuck when the best distance improved by less than `stuck_progress` over
-    /// this window \[s\].
+    /// this window \[s\] (default 20, accepted 1e-5 to 1e5).
     pub stuck_window: Real,
-    /// Progress required over `stuck_window` \[m\].
+    /// Progress required over `stuck_window` \[m\] (default 0.01, accepted 0 to 1e6; 0 is
+    /// never stuck).
     pub stuck_progress: Real,
     /// End the run at the first collision (otherwise carry on to see what the contact does).
     pub stop_on_collision: bool,
@@ -41,13 +43,18 @@ impl Default for EpisodeParams {
 }
 
 impl EpisodeParams {
-    /// Tolerances and windows finite and > 0, at most 10⁵ s of sim time.
+    /// Goal tolerance in [1e-6, 1e6] m, time limit in (0, 1e5] s, stuck window in [1e-5, 1e5] s,
+    /// stuck progress in [0, 1e6] m.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_positive("episode.goal_tolerance", self.goal_tolerance)?;
+        // NOTE: a micrometre to the maps' whole extent (a tolerance wider than the scene ends
+        // the run at once, cleanly).
+        check_range("episode.goal_tolerance", self.goal_tolerance, 1e-6, 1e6)?;
         check_positive("episode.time_limit", self.time_limit)?;
-        check_positive("episode.stuck_window", self.stuck_window)?;
-        check_finite("episode.stuck_progress", self.stuck_progress)?;
-        check_range("episode.time_limit", self.time_limit, 0.0, 1e5)
+        check_range("episode.time_limit", self.time_limit, 0.0, 1e5)?;
+        // NOTE: at most the longest run: the window in steps (≤ 1e10) and its checkpoints
+        // stay far from usize's end.
+        check_range("episode.stuck_window", self.stuck_window, 1e-5, 1e5)?;
+        check_range("episode.stuck_progress", self.stuck_progress, 0.0, 1e6)
     }
 }
 

@@ -2,9 +2,9 @@
 
 use super::membership::sigma_for_spacing;
 use super::rules::{RuleTable, TABLE_1_RIGHT, TABLE_2_LEFT};
-use crate::math::{ParamError, Real, check_finite, check_increasing, check_range};
+use crate::math::{ParamError, Real, check_increasing, check_range};
 use serde::{Deserialize, Serialize};
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_6};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_6, PI};
 
 /// Fuzzy t-norm combining the two antecedents of a rule.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -20,18 +20,19 @@ pub enum TNorm {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct FuzzyParams {
-    /// Centres of VS, S, M, L, VL for d \[m\] (default 0, 0.175, …, 0.70); d is clamped to
-    /// [first, last].
+    /// Centres of VS, S, M, L, VL for d \[m\] (default 0, 0.175, …, 0.70; accepted strictly
+    /// increasing within [0, 1e6]); d is clamped to [first, last].
     pub distance_centres: [Real; 5],
-    /// Common σ of the distance sets \[m\] (default ≈ 0.0743, neighbours cross at 0.5).
+    /// Common σ of the distance sets \[m\] (default ≈ 0.0743, neighbours cross at 0.5;
+    /// accepted 1e-6 to 1e6).
     pub distance_sigma: Real,
-    /// Centres of NL … PL for φ \[rad\] (default −π/2 … π/2 by π/6); φ is clamped to
-    /// [first, last].
+    /// Centres of NL … PL for φ \[rad\] (default −π/2 … π/2 by π/6; accepted strictly
+    /// increasing within [−π, π]); φ is clamped to [first, last].
     pub angle_centres: [Real; 7],
-    /// Common σ of the angle sets \[rad\] (default ≈ 0.2223).
+    /// Common σ of the angle sets \[rad\] (default ≈ 0.2223; accepted 1e-6 to 1e6).
     pub angle_sigma: Real,
     /// Values of Z, S, M, L, VL as fractions of `robot.nav_speed` (Figure 7; default 0, 0.25,
-    /// 0.5, 0.75, 1).
+    /// 0.5, 0.75, 1; accepted −10 to 10).
     pub levels: [Real; 5],
     /// Table 1 (VR), rows d, columns φ.
     pub right_table: RuleTable,
@@ -59,16 +60,26 @@ impl Default for FuzzyParams {
 }
 
 impl FuzzyParams {
-    /// Centres strictly increasing, σ in [1e-6, 1e6], levels finite.
+    /// Centres strictly increasing, distances within [0, 1e6] m, bearings within [−π, π];
+    /// σ in [1e-6, 1e6], levels in [−10, 10].
     pub fn validate(&self) -> Result<(), ParamError> {
         check_increasing("fuzzy.distance_centres", &self.distance_centres)?;
         check_increasing("fuzzy.angle_centres", &self.angle_centres)?;
-        // NOTE: σ from 1e-6 to 1e6 (in the input's unit): any set shape a user means, with
-        // (x − c)²/σ² finite over the domain.
+        // NOTE: d ≥ 0 and φ ∈ (−π, π]: a centre outside them is a set the input never
+        // reaches; bounded centres with σ ≥ 1e-6 keep (x − c)²/σ² finite over the domain.
+        for &centre in &self.distance_centres {
+            check_range("fuzzy.distance_centres", centre, 0.0, 1e6)?;
+        }
+        for &centre in &self.angle_centres {
+            check_range("fuzzy.angle_centres", centre, -PI, PI)?;
+        }
+        // NOTE: σ from 1e-6 to 1e6 (in the input's unit): any set shape a user means.
         check_range("fuzzy.distance_sigma", self.distance_sigma, 1e-6, 1e6)?;
         check_range("fuzzy.angle_sigma", self.angle_sigma, 1e-6, 1e6)?;
+        // NOTE: the levels are fractions of v_nav; ±10 lets a consequent reverse or outrun
+        // v_nav tenfold (the wheel limit saturates it).
         for &level in &self.levels {
-            check_finite("fuzzy.levels", level)?;
+            check_range("fuzzy.levels", level, -10.0, 10.0)?;
         }
         Ok(())
     }
