@@ -45,6 +45,32 @@ pub fn printable_lines(text: &str) -> Cow<'_, str> {
     Cow::Owned(text.split('\n').map(printable).collect::<Vec<_>>().join("\n"))
 }
 
+/// JSON text with every control character that JSON leaves raw (DEL, the C1 controls, the
+/// bidirectional overrides) written as a `\uXXXX` escape: the same JSON value, inert on a
+/// terminal. The C0 controls JSON escapes itself.
+///
+/// ```
+/// use hybridnav::escape::inert_json;
+/// assert_eq!(inert_json("{\"name\":\"a\u{9b}b\"}"), "{\"name\":\"a\\u009bb\"}");
+/// ```
+pub fn inert_json(json: &str) -> Cow<'_, str> {
+    if !json.chars().any(is_control) {
+        return Cow::Borrowed(json);
+    }
+    let mut out = String::with_capacity(json.len() + 12);
+    for c in json.chars() {
+        if is_control(c) {
+            let mut units = [0u16; 2];
+            for unit in c.encode_utf16(&mut units) {
+                out.push_str(&format!("\\u{unit:04x}"));
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    Cow::Owned(out)
+}
+
 /// `word` quoted for bash so that it stays one word, taken literally: words made only of
 /// `[A-Za-z0-9_./:=,+@%-]` as they are, others in single quotes (a quote inside becoming
 /// `'\''`), and words with a control character as ANSI-C `$'…'` with the control written as

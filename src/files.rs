@@ -6,7 +6,9 @@
 //! succeeded. Dropped without a commit (an error, a panic), the temporary files are removed:
 //! a failed command leaves nothing, a crash no half-written file. A target that is one of the
 //! run's inputs ([`Outputs::input`]: the same file after symlinks and hard links, by device and
-//! inode) is refused, and so is a target given twice.
+//! inode) is refused, and so is a target given twice. A target that is a symlink is written
+//! through (the file it names is replaced); one that exists and is no regular file (`/dev/null`,
+//! a FIFO, `/dev/stdout`) is written directly, never renamed over.
 
 use crate::escape::printable;
 use std::io::Write;
@@ -71,10 +73,27 @@ impl FileId {
 }
 
 #[derive(Debug)]
-struct Staged {
-    temp: tempfile::NamedTempFile,
-    target: PathBuf,
-    replace: bool,
+enum Staged {
+    /// A temporary file beside `target`, renamed onto it on commit (replacing what is there,
+    /// or not).
+    Temp { temp: tempfile::NamedTempFile, target: PathBuf, replace: bool },
+    /// A device, FIFO or terminal, written as it goes.
+    Direct { file: std::fs::File, target: PathBuf },
+}
+
+impl Staged {
+    fn target(&self) -> &Path {
+        match self {
+            Staged::Temp { target, .. } | Staged::Direct { target, .. } => target,
+        }
+    }
+
+    fn file(&mut self) -> &mut std::fs::File {
+        match self {
+            Staged::Temp { temp, .. } => temp.as_file_mut(),
+            Staged::Direct { file, .. } => file,
+        }
+    }
 }
 
 /// The outputs of one command: see the module doc.
@@ -146,44 +165,49 @@ impl Outputs {
     }
 
     fn stage(&mut self, path: &Path, replace: bool) -> Result<Slot, OutputError> {
-        if let Some(id) = FileId::of(path) {
-            if let Some((_, input)) = self.inputs.iter().find(|(known, _)| *known == id) {
-                return Err(OutputError::IsInput { path: shown(path), input: input.clone() });
-            }
-            if path.is_dir() {
-                return Err(OutputError::IsDirectory(shown(path)));
-            }
+        let id = FileId::of(path);
+        if let Some((_, input)) = self.inputs.iter().find(|(known, _)| Some(known) == id.as_ref()) {
+            return Err(OutputError::IsInput { path: shown(path), input: input.clone() });
         }
-        let absolute = std::path::absolute(path).map_err(io(path))?;
-        if self.staged.iter().any(|s| s.target == absolute || same_file(&s.target, path)) {
+        let target = resolve(path)?;
+        if self.staged.iter().any(|s| s.target() == target || same_file(s.target(), &target)) {
             return Err(OutputError::Twice(shown(path)));
         }
-        let name = path.file_name().ok_or_else(|| OutputError::IsDirectory(shown(path)))?;
-        let dir = absolute.parent().unwrap_or(Path::new("/"));
-        if !dir.is_dir() {
-            let missing = std::io::Error::new(std::io::ErrorKind::NotFound, "its directory does not exist");
-            return Err(io(path)(missing));
+        match std::fs::metadata(&target) {
+            Ok(meta) if meta.is_dir() => return Err(OutputError::IsDirectory(shown(path))),
+            Ok(meta) if !meta.is_file() => {
+                // A device, FIFO or terminal: there is nothing to replace, only a stream.
+                let file = std::fs::OpenOptions::new().write(true).open(&target).map_err(io(path))?;
+                self.staged.push(Staged::Direct { file, target });
+                return Ok(Slot(self.staged.len() - 1));
+            }
+            _ => {}
         }
-        let prefix = format!(".{}.", name.to_string_lossy());
+        let dir = target.parent().unwrap_or(Path::new("/"));
+        let name = target.file_name().unwrap_or_default().to_string_lossy().into_owned();
+        let prefix = format!(".{name}.");
         let mut builder = tempfile::Builder::new();
         builder.prefix(&prefix).suffix(".part");
         // A file the user's umask shapes, like any other they write (tempfile's own is 0600).
         #[cfg(unix)]
         builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
         let temp = builder.tempfile_in(dir).map_err(|e| io(path)(without_temp_path(e)))?;
-        self.staged.push(Staged { temp, target: absolute, replace });
+        self.staged.push(Staged::Temp { temp, target, replace });
         Ok(Slot(self.staged.len() - 1))
     }
 
     /// The staged file of `slot`, to write or stream into.
     pub fn file(&mut self, slot: Slot) -> &mut std::fs::File {
-        self.staged[slot.0].temp.as_file_mut()
+        self.staged[slot.0].file()
     }
 
     /// Where the staged file of `slot` is until the commit: for a writer that opens a path
-    /// itself.
+    /// itself (for a device or FIFO, the target itself).
     pub fn staged_path(&self, slot: Slot) -> &Path {
-        self.staged[slot.0].temp.path()
+        match &self.staged[slot.0] {
+            Staged::Temp { temp, .. } => temp.path(),
+            Staged::Direct { target, .. } => target,
+        }
     }
 
     /// Writes `bytes` as the whole content of `slot`.
@@ -192,8 +216,8 @@ impl Outputs {
     /// [`OutputError::Io`] naming the target.
     pub fn write(&mut self, slot: Slot, bytes: &[u8]) -> Result<(), OutputError> {
         let staged = &mut self.staged[slot.0];
-        let target = staged.target.clone();
-        staged.temp.as_file_mut().write_all(bytes).map_err(io(&target))
+        let target = staged.target().to_path_buf();
+        staged.file().write_all(bytes).map_err(io(&target))
     }
 
     /// Stages `path` ([`Outputs::create`]) with `bytes` as its content.
@@ -210,26 +234,68 @@ impl Outputs {
         self.staged.is_empty()
     }
 
-    /// Moves every staged file into place, in the order staged.
+    /// Moves every staged file into place: first the ones that must not replace a file (if
+    /// one cannot be placed, those already placed are removed again), then the others.
     ///
     /// # Errors
     /// The first that cannot be moved ([`OutputError::Exists`] for a
-    /// [`Outputs::create_new`] target that appeared meanwhile); the ones after it are removed.
+    /// [`Outputs::create_new`] target that appeared meanwhile); the ones not yet moved are
+    /// removed.
     pub fn commit(mut self) -> Result<(), OutputError> {
-        self.created.clear();
-        for staged in std::mem::take(&mut self.staged) {
-            let Staged { temp, target, replace } = staged;
-            temp.as_file().sync_all().map_err(io(&target))?;
-            let moved = if replace { temp.persist(&target) } else { temp.persist_noclobber(&target) };
-            if let Err(e) = moved {
-                if e.error.kind() == std::io::ErrorKind::AlreadyExists {
-                    return Err(OutputError::Exists(shown(&target)));
+        let staged = std::mem::take(&mut self.staged);
+        let (fresh, rest): (Vec<Staged>, Vec<Staged>) =
+            staged.into_iter().partition(|s| matches!(s, Staged::Temp { replace: false, .. }));
+        let mut placed: Vec<PathBuf> = Vec::new();
+        for staged in fresh.into_iter().chain(rest) {
+            if let Err(e) = place(staged, &mut placed) {
+                for path in &placed {
+                    let _ = std::fs::remove_file(path);
                 }
-                return Err(io(&target)(e.error));
+                return Err(e);
             }
         }
+        self.created.clear();
         Ok(())
     }
+}
+
+/// Moves one staged file into place; a new file's path goes to `placed`.
+fn place(staged: Staged, placed: &mut Vec<PathBuf>) -> Result<(), OutputError> {
+    match staged {
+        Staged::Direct { mut file, target } => file.flush().map_err(io(&target)),
+        Staged::Temp { temp, target, replace } => {
+            temp.as_file().sync_all().map_err(io(&target))?;
+            let moved = if replace { temp.persist(&target) } else { temp.persist_noclobber(&target) };
+            match moved {
+                Ok(_) if !replace => {
+                    placed.push(target);
+                    Ok(())
+                }
+                Ok(_) => Ok(()),
+                Err(e) if e.error.kind() == std::io::ErrorKind::AlreadyExists => {
+                    Err(OutputError::Exists(shown(&target)))
+                }
+                Err(e) => Err(io(&target)(e.error)),
+            }
+        }
+    }
+}
+
+/// Where an output to `path` goes: the file its symlinks lead to, in a directory named by its
+/// canonical path (so that `x.svg` and `d/../x.svg` are one target).
+fn resolve(path: &Path) -> Result<PathBuf, OutputError> {
+    let followed = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    let name = followed.file_name().ok_or_else(|| OutputError::IsDirectory(shown(path)))?;
+    let parent = match followed.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let dir = std::fs::canonicalize(parent)
+        .map_err(|_| io(path)(std::io::Error::new(std::io::ErrorKind::NotFound, "its directory does not exist")))?;
+    if !dir.is_dir() {
+        return Err(io(path)(std::io::Error::new(std::io::ErrorKind::NotFound, "its directory does not exist")));
+    }
+    Ok(dir.join(name))
 }
 
 impl Outputs {
@@ -243,7 +309,8 @@ impl Outputs {
     }
 
     /// Makes `dir` (and its missing parents) a directory outputs can be staged in; the ones
-    /// it creates are removed again unless the outputs are committed.
+    /// it creates are removed again (when empty) if the outputs are dropped without a
+    /// successful commit. Another process creating one of them meanwhile is no error.
     ///
     /// # Errors
     /// [`OutputError::Io`] naming `dir` when it cannot be created or is not a directory.
@@ -255,8 +322,11 @@ impl Outputs {
             at = d.parent();
         }
         for d in missing.iter().rev() {
-            std::fs::create_dir(d).map_err(io(d))?;
-            self.created.push(d.clone());
+            match std::fs::create_dir(d) {
+                Ok(()) => self.created.push(d.clone()),
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && d.is_dir() => {}
+                Err(e) => return Err(io(d)(e)),
+            }
         }
         if !dir.is_dir() {
             return Err(io(dir)(std::io::Error::other("not a directory")));

@@ -7,13 +7,38 @@ use crate::common::map_path;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+/// Runs the binary in `dir`; a run that has not ended after two minutes is killed and fails
+/// the test (the old code blocked forever on some of these inputs, or ran a huge batch).
 fn hybridnav_in(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
+    use std::process::Stdio;
     let mut command = Command::new(env!("CARGO_BIN_EXE_hybridnav"));
     command.current_dir(dir).args(args).env_remove("SLURM_ARRAY_TASK_ID").env_remove("JOB_COMPLETION_INDEX");
     for (k, v) in env {
         command.env(k, v);
     }
-    command.output().expect("binary runs")
+    let mut child = command.stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("runs");
+    let drain = |mut pipe: Box<dyn std::io::Read + Send>| {
+        std::thread::spawn(move || {
+            let mut bytes = Vec::new();
+            let _ = pipe.read_to_end(&mut bytes);
+            bytes
+        })
+    };
+    let stdout = drain(Box::new(child.stdout.take().unwrap()));
+    let stderr = drain(Box::new(child.stderr.take().unwrap()));
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if std::time::Instant::now() > deadline {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("hybridnav {args:?} did not end within two minutes");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    };
+    Output { status, stdout: stdout.join().unwrap(), stderr: stderr.join().unwrap() }
 }
 
 /// A fresh scratch directory for one test.
@@ -95,11 +120,36 @@ fn a_failed_command_leaves_nothing_behind() {
     assert_eq!(listing(&dir), ["ok.csv", "p.svg", "r.ron"]);
     // The outputs' mode is the umask's, as for any file the user writes (not the staging 0600).
     let exe = env!("CARGO_BIN_EXE_hybridnav");
-    let umask = Command::new("bash").arg("-c").arg("umask 022 && exec \"$0\" run r.ron --plot q.svg").arg(exe);
-    assert_eq!(umask.current_dir(&dir).output().unwrap().status.code(), Some(0));
+    let mut umask = Command::new("bash");
+    umask.arg("-c").arg("umask 022 && exec \"$0\" run r.ron --plot q.svg").arg(exe).current_dir(&dir);
+    assert_eq!(umask.output().unwrap().status.code(), Some(0));
     let mode = std::os::unix::fs::PermissionsExt::mode(&std::fs::metadata(dir.join("q.svg")).unwrap().permissions());
     assert_eq!(mode & 0o777, 0o644, "mode {mode:o}");
     assert!(std::fs::read_to_string(dir.join("ok.csv")).unwrap().lines().count() > 100, "the trace is whole");
+}
+
+/// An output that is a device or a FIFO is written to, not renamed over: `--plot /dev/null`
+/// leaves `/dev/null` a device (CI runs as root, where a rename would replace it), and a trace
+/// into a FIFO reaches its reader.
+#[test]
+fn outputs_to_devices_and_fifos_are_streams() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = scratch("devices");
+    fig13(&dir);
+    let out = hybridnav_in(&dir, &["run", "r.ron", "--plot", "/dev/null", "--json"], &[]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_char_device(), "/dev/null was replaced");
+    assert!(!listing(Path::new("/dev")).iter().any(|n| n.starts_with(".null.")), "a staging file left in /dev");
+    let fifo = dir.join("trace.fifo");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let reader = std::thread::spawn({
+        let fifo = fifo.clone();
+        move || std::fs::read_to_string(fifo).unwrap()
+    });
+    let out = hybridnav_in(&dir, &["run", "r.ron", "--trace", "trace.fifo", "--json"], &[]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(reader.join().unwrap().lines().count() > 100, "the trace went through the FIFO");
+    assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo(), "the FIFO is still one");
 }
 
 /// Row 6: `stress --html` to an unwritable place fails before the batch (a batch of 200 000
@@ -115,8 +165,8 @@ fn stress_checks_its_outputs_before_the_batch() {
     assert_eq!(listing(&dir), ["file"]);
 }
 
-/// A stub `sbatch` on PATH that runs what it is given at once: the array's tasks one after the
-/// other (with SLURM_ARRAY_TASK_ID set), then the merge job; it prints a job id.
+/// A stub `sbatch` on PATH that runs what it is given at once: the array's tasks all at the
+/// same time (with SLURM_ARRAY_TASK_ID set), then the merge job; it prints a job id.
 fn fake_sbatch(dir: &Path) -> PathBuf {
     let bin = dir.join("bin");
     std::fs::create_dir_all(&bin).unwrap();
@@ -126,7 +176,8 @@ for a in "$@"; do case "$a" in --array=*) array="${a#--array=}";; esac; done
 job=$(mktemp)
 cat > "$job"
 if [ -n "$array" ]; then
-  for i in $(seq "${array%-*}" "${array#*-}"); do SLURM_ARRAY_TASK_ID=$i SLURM_ARRAY_TASK_COUNT=0 bash "$job" >/dev/null 2>&1 || true; done
+  for i in $(seq "${array%-*}" "${array#*-}"); do SLURM_ARRAY_TASK_ID=$i bash "$job" >/dev/null 2>&1 & done
+  wait
 else
   bash "$job" || true
 fi
@@ -134,22 +185,24 @@ echo 4242
 "#;
     let path = bin.join("sbatch");
     std::fs::write(&path, script).unwrap();
-    std::os::unix::fs::PermissionsExt::set_mode(&mut std::fs::metadata(&path).unwrap().permissions(), 0o755);
     std::fs::set_permissions(&path, std::os::unix::fs::PermissionsExt::from_mode(0o755)).unwrap();
     bin
 }
 
-/// Rows 2, 4 and 9: a `--results` directory named with `$(…)` and a space runs nothing and
+/// Rows 2, 4, 5 and 9: a `--results` directory named with `$(…)` and a space runs nothing and
 /// truncates no sibling; relative map and config paths work from another directory; the
-/// merged report keeps the `--controllers` comparison and equals the unsharded run.
+/// merged report keeps the `--controllers` comparison and equals the unsharded run; shards run
+/// at once into one `--failures` directory, two maps of one stem in different shards, and
+/// every failure gets its own files.
 #[test]
 fn the_slurm_script_runs_nothing_it_was_not_asked_to() {
     let dir = scratch("slurm");
     let bin = fake_sbatch(&dir);
     let work = dir.join("work");
     std::fs::create_dir_all(work.join("maps")).unwrap();
-    for seed in [1, 2, 3] {
-        let out = hybridnav_in(&work, &["gen", "--seed", &seed.to_string(), "-o", &format!("maps/m{seed}.ron")], &[]);
+    std::fs::create_dir_all(work.join("more")).unwrap();
+    for (seed, file) in [(1, "maps/m1.ron"), (2, "maps/m2.ron"), (3, "maps/m3.ron"), (4, "more/m1.ron")] {
+        let out = hybridnav_in(&work, &["gen", "--seed", &seed.to_string(), "-o", file], &[]);
         assert_eq!(out.status.code(), Some(0));
     }
     std::fs::write(work.join("c.ron"), "(sliding_mode: (k2: 2.0))").unwrap();
@@ -157,7 +210,7 @@ fn the_slurm_script_runs_nothing_it_was_not_asked_to() {
     let sibling = dir.join("my");
     std::fs::write(&sibling, "keep me").unwrap();
     let results = format!("{} run$(touch {})", sibling.display(), marker.display());
-    let args = ["stress", "maps", "--config", "c.ron", "--controllers", "hybrid,fuzzy"];
+    let args = ["stress", "maps", "more", "--config", "c.ron", "--controllers", "hybrid,fuzzy", "--failures", "fails"];
     let submit = hybridnav_in(&work, &[&args[..], &["--slurm", "2", "--results", &results]].concat(), &[]);
     assert_eq!(submit.status.code(), Some(0), "{}", stderr(&submit));
     let script = dir.join("submit.sh");
@@ -173,13 +226,21 @@ fn the_slurm_script_runs_nothing_it_was_not_asked_to() {
     let merged = std::fs::read(Path::new(&results).join("merged.json")).expect("the merge job wrote merged.json");
     let merged: hybridnav::experiments::stress::StressReport = serde_json::from_slice(&merged).unwrap();
     // The script runs the maps and config by their absolute paths, which the reports record.
-    let (maps, config) = (work.join("maps"), work.join("c.ron"));
-    let absolute =
-        ["stress", maps.to_str().unwrap(), "--config", config.to_str().unwrap(), "--controllers", "hybrid,fuzzy"];
+    let (maps, more, config) = (work.join("maps"), work.join("more"), work.join("c.ron"));
+    let (maps, more, config) = (maps.to_str().unwrap(), more.to_str().unwrap(), config.to_str().unwrap());
+    let absolute = ["stress", maps, more, "--config", config, "--controllers", "hybrid,fuzzy"];
     let whole = hybridnav_in(&dir, &[&absolute[..], &["--json"]].concat(), &[]);
     let whole: hybridnav::experiments::stress::StressReport = serde_json::from_slice(&whole.stdout).unwrap();
     assert!(merged.controllers.is_some(), "merge kept the controllers' comparison");
     assert_eq!(merged.deterministic_view(), whole.deterministic_view());
+    // m1.ron of `maps` ran in shard 0, m1.ron of `more` in shard 1, at the same time.
+    let fails = listing(&work.join("fails/fuzzy"));
+    assert_eq!(
+        fails.iter().filter(|n| n.ends_with("-collision.ron") || n.ends_with("-collision-2.ron")).count(),
+        4,
+        "{fails:?}"
+    );
+    assert!(fails.contains(&"m1-collision.ron".into()) && fails.contains(&"m1-collision-2.ron".into()), "{fails:?}");
 }
 
 /// Row 9: `--slurm` refuses what a run would refuse, and what every task would collide on.
@@ -195,7 +256,12 @@ fn the_slurm_script_checks_its_inputs_like_a_run() {
     assert_eq!(html.status.code(), Some(2));
     assert!(stderr(&html).contains("--html"), "{}", stderr(&html));
     refused(&slurm(&["--maps", "3", "--config", "nope.ron"]), "nope.ron");
+    refused(&slurm(&["--maps", "3", "--controllers", "hybrid,dwa,hybrid"]), "--controllers names hybrid twice");
     assert_eq!(listing(&dir), ["r.ron"], "a refused script creates nothing");
+    // More maps than one process holds, in shards that each hold fewer: a script, no maps kept.
+    let big = slurm(&["--maps", "1200000"]);
+    assert_eq!(big.status.code(), Some(0), "{}", stderr(&big));
+    assert!(String::from_utf8_lossy(&big.stdout).contains("--array=0-1"));
 }
 
 fn shard(dir: &Path, name: &str, args: &[&str]) -> String {
@@ -324,12 +390,12 @@ fn names_from_files_reach_neither_the_terminal_nor_a_shell() {
     assert!(!String::from_utf8_lossy(&check.stdout).contains('\u{1b}'));
 
     std::fs::create_dir_all(dir.join("maps")).unwrap();
-    let name = "m\n) replay: rm -rf ~ $(touch pwned)\u{1b}[2J.ron";
+    let name = "m\n) replay: $(touch pwned)\u{1b}[2J.ron";
     let generated = hybridnav_in(&dir, &["gen", "--seed", "11", "-o", &format!("maps/{name}")], &[]);
     assert_eq!(generated.status.code(), Some(0), "{}", stderr(&generated));
     let out = hybridnav_in(&dir, &["stress", "maps", "--controller", "fuzzy", "--failures", "fail\nures"], &[]);
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
-    assert!(!stderr(&out).contains('\u{1b}'));
+    assert!(stderr(&out).contains("fail\\u{a}ures"), "the newline of the directory printed inert: {}", stderr(&out));
     let failures = dir.join("fail\nures");
     let written = listing(&failures);
     let map = written.iter().find(|n| n.ends_with("-collision.ron")).expect("a failure file");

@@ -1,6 +1,6 @@
 //! `gen`, `stress` and `merge`: random clutter at scale.
 
-use super::{ConfigArg, Controller, DisturbanceArgs, Selection, emit, emit_text, shown};
+use super::{ConfigArg, Controller, DisturbanceArgs, Selection, emit, emit_json, emit_text, shown};
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use hybridnav::controller::Tracker;
@@ -322,7 +322,14 @@ fn task_arguments() -> Result<Vec<String>> {
     let mut out = Vec::new();
     // `hybridnav stress …`: the command has no options of its own, so the words of `stress`
     // start at the third.
-    let mut words = std::env::args().skip(2);
+    let words: Vec<String> = std::env::args_os()
+        .skip(2)
+        .map(|w| {
+            w.into_string()
+                .map_err(|w| anyhow::anyhow!("{}: a Slurm script takes UTF-8 arguments only", w.to_string_lossy()))
+        })
+        .collect::<Result<_>>()?;
+    let mut words = words.into_iter();
     let mut positional_only = false;
     while let Some(word) = words.next() {
         if positional_only || !word.starts_with("--") {
@@ -356,7 +363,7 @@ fn task_arguments() -> Result<Vec<String>> {
 }
 
 /// `--slurm N --results DIR`: the inputs checked as a run would check them (config, options,
-/// every map loading), then the submission script printed.
+/// each shard's size, every map generating or loading), then the submission script printed.
 fn slurm_command(args: &StressArgs, shards: usize, results: &Path) -> Result<ExitCode> {
     if shards == 0 {
         bail!("--slurm must be at least 1");
@@ -366,15 +373,25 @@ fn slurm_command(args: &StressArgs, shards: usize, results: &Path) -> Result<Exi
     }
     let results = std::path::absolute(results).context("cannot resolve --results")?;
     let results = results.to_str().context("--results: the path is not UTF-8")?.to_owned();
-    if results.contains('%') {
+    if results.contains(['%', '\\']) {
         bail!(
-            "--results {}: Slurm reads % in a log path as a pattern; choose a directory without one",
+            "--results {}: Slurm reads % and \\ in a log path as patterns; choose a directory without them",
             shown(Path::new(&results))
         );
     }
-    let job = StressJob::prepare(args, Shard::ALL)?;
-    if let Some(first) = job.batch_maps.unloaded.first() {
-        bail!("{}: every map of a Slurm batch must load ({} do not)", first.error, job.batch_maps.unloaded.len());
+    let job = StressJob::prepare(args, Shard::new(0, shards).unwrap_or(Shard::ALL))?;
+    // Every map of the whole batch, checked and dropped (not held: the batch may be larger
+    // than one process holds).
+    let whole = StressSpec { shard: Shard::ALL, ..job.spec.clone() };
+    match &job.set {
+        None => job.pool.install(|| whole.check_all())?,
+        Some(set) => {
+            let body_radius = whole.settings.config.robot.body_radius;
+            let errors = job.pool.install(|| set.check_all(body_radius));
+            if let Some(first) = errors.first() {
+                bail!("{first}: every map of a Slurm batch must load ({} do not)", errors.len());
+            }
+        }
     }
     let exe = std::env::current_exe().context("cannot find this executable")?;
     let exe = exe.to_str().context("the executable's path is not UTF-8")?.to_owned();
@@ -386,8 +403,7 @@ fn slurm_command(args: &StressArgs, shards: usize, results: &Path) -> Result<Exi
 /// Slurm script submits.
 struct StressJob {
     spec: StressSpec,
-    batch_maps: BatchMaps,
-    fingerprint: Option<String>,
+    set: Option<MapSet>,
     rule: SelectionRule,
     pool: rayon::ThreadPool,
     outputs: Outputs,
@@ -395,13 +411,14 @@ struct StressJob {
 }
 
 impl StressJob {
-    /// Loads the config and the maps `shard` owns, checks the options, and stages the
-    /// outputs (`--html`, the `--failures` directory) before anything runs.
+    /// Loads the config, checks the options and the size of `shard`, and stages the outputs
+    /// (`--html`, the `--failures` directory) before anything runs.
     fn prepare(args: &StressArgs, shard: Shard) -> Result<Self> {
         let config = args.disturbance.apply(args.set.config.load()?)?;
         let set = args.set.map_set()?;
         let count = args.set.count(&set, args.maps, 1000)?;
         check_batch_size(count, shard.owned_of(count))?;
+        check_controllers(&args.controllers)?;
         let mut outputs = Outputs::new();
         outputs.inputs(args.set.config.inputs());
         if let Some(set) = &set {
@@ -422,10 +439,18 @@ impl StressJob {
         let main = args.controllers.first().copied().unwrap_or(args.controller);
         let settings = RunSettings::new(config, Some(rule), main.into());
         let spec = args.set.spec(count, clutter, settings, shard);
-        let fingerprint = set.as_ref().map(MapSet::fingerprint);
-        let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
-        Ok(Self { spec, batch_maps, fingerprint, rule, pool, outputs, html })
+        Ok(Self { spec, set, rule, pool, outputs, html })
     }
+}
+
+/// Refuses a controller named twice in `--controllers`.
+fn check_controllers(controllers: &[Controller]) -> Result<()> {
+    for (k, c) in controllers.iter().enumerate() {
+        if controllers[..k].iter().any(|earlier| ControllerKind::from(*earlier) == ControllerKind::from(*c)) {
+            bail!("--controllers names {} twice", ControllerKind::from(*c).label());
+        }
+    }
+    Ok(())
 }
 
 pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
@@ -433,7 +458,9 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         return slurm_command(&args, shards, results);
     }
     let shard = resolve_shard(&args)?;
-    let StressJob { spec, batch_maps, fingerprint, rule, pool, mut outputs, html } = StressJob::prepare(&args, shard)?;
+    let StressJob { spec, set, rule, pool, mut outputs, html } = StressJob::prepare(&args, shard)?;
+    let fingerprint = set.as_ref().map(MapSet::fingerprint);
+    let batch_maps = args.set.batch_maps(&spec, set, &pool)?;
     let maps = &batch_maps.maps;
 
     let runs = maps.len() * if args.compare { 2 } else { 1 };
@@ -466,7 +493,9 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
     let written = match &args.failures {
         Some(dir) => {
             let preset = args.set.config.preset_label();
-            Some(pool.install(|| write_failures(dir, &outcome, maps, &spec.settings, preset, &mut outputs))?)
+            Some(pool.install(|| {
+                write_failures(dir, &outcome, maps, &spec.settings, preset, batch_maps.set.as_ref(), &mut outputs)
+            })?)
         }
         None => None,
     };
@@ -488,7 +517,7 @@ pub(crate) fn stress_command(args: StressArgs) -> Result<ExitCode> {
         }
     }
     if args.json {
-        emit(&format!("{}\n", serde_json::to_string(report)?))?;
+        emit_json(&serde_json::to_string(report)?)?;
     } else {
         emit_text(&format!("{}\n", stress_summary(report)))?;
     }
@@ -517,7 +546,7 @@ pub(crate) fn merge_command(args: MergeArgs) -> Result<ExitCode> {
     }
     let merged = StressReport::merge_named(reports)?;
     if args.json {
-        emit(&format!("{}\n", serde_json::to_string(&merged)?))?;
+        emit_json(&serde_json::to_string(&merged)?)?;
     } else {
         emit_text(&format!("{}\n", stress_summary(&merged)))?;
     }
@@ -597,7 +626,7 @@ pub(crate) fn sweep_command(args: SweepArgs) -> Result<ExitCode> {
     }
     outputs.commit()?;
     if args.json {
-        emit(&format!("{}\n", serde_json::to_string(&report)?))?;
+        emit_json(&serde_json::to_string(&report)?)?;
     } else {
         emit_text(&sweep_table(&report))?;
     }
@@ -671,7 +700,7 @@ pub(crate) fn ablate_command(args: AblateArgs) -> Result<ExitCode> {
             guidance: config.guidance.mode.label(),
             rows: &rows,
         };
-        emit(&format!("{}\n", serde_json::to_string(&output)?))?;
+        emit_json(&serde_json::to_string(&output)?)?;
     } else if args.markdown {
         emit_text(&ablation_markdown(&rows))?;
     } else {

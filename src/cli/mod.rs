@@ -282,6 +282,12 @@ pub(crate) fn emit(text: &str) -> Result<()> {
     }
 }
 
+/// Writes one JSON document and a newline to stdout, the control characters JSON leaves raw
+/// escaped ([`hybridnav::escape::inert_json`]).
+pub(crate) fn emit_json(json: &str) -> Result<()> {
+    emit(&format!("{}\n", hybridnav::escape::inert_json(json)))
+}
+
 /// Writes text for a person to stdout, every control character but the newline escaped
 /// ([`hybridnav::escape::printable_lines`]): nothing from a file acts on the terminal.
 pub(crate) fn emit_text(text: &str) -> Result<()> {
@@ -303,7 +309,7 @@ fn bench_command(args: BenchArgs) -> Result<ExitCode> {
     let config = args.config.load()?;
     let b = hybridnav::experiments::bench::quick_bench(&config);
     if args.json {
-        emit(&format!("{}\n", serde_json::to_string(&b)?))?;
+        emit_json(&serde_json::to_string(&b)?)?;
     } else {
         emit_text(&hybridnav::output::text::bench_table(&b))?;
     }

@@ -1,6 +1,6 @@
 //! `run`, `check` and `surface`: one map, or the fuzzy controller alone.
 
-use super::{ConfigArg, Controller, DisturbanceArgs, Selection, emit, emit_text, map_label};
+use super::{ConfigArg, Controller, DisturbanceArgs, Selection, emit, emit_json, emit_text, map_label};
 use anyhow::{Context, Result};
 
 /// The most steps a plot draws (the run's steps evenly thinned to this).
@@ -143,7 +143,7 @@ pub(crate) fn run_command(args: RunArgs) -> Result<ExitCode> {
     }
     outputs.commit()?;
     if args.json {
-        emit(&format!("{}\n", report.to_json()))?;
+        emit_json(&report.to_json())?;
     } else {
         emit_text(&format!("{}\n", report.to_text()))?;
     }

@@ -142,21 +142,62 @@ impl MapSet {
         self.files.is_empty()
     }
 
-    /// A fingerprint of the file list (FNV-1a of the paths, in order): shard reports of
-    /// different sets do not merge.
+    /// A fingerprint of the set: FNV-1a over each file's canonical path and its bytes, in
+    /// order. Shard reports of different sets, or of a set whose files changed between
+    /// shards, do not merge; `maps` and `./maps/` are one set. (A file that cannot be read
+    /// counts by its path alone: it is reported as unloaded anyway.)
     pub fn fingerprint(&self) -> String {
+        use std::io::Read;
         let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-        for f in &self.files {
-            for b in f.to_string_lossy().bytes().chain([0]) {
+        let mut mix = |bytes: &[u8]| {
+            for &b in bytes {
                 h = (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
             }
+        };
+        let mut buffer = Vec::new();
+        for f in &self.files {
+            let canonical = std::fs::canonicalize(f).unwrap_or_else(|_| f.clone());
+            mix(canonical.to_string_lossy().as_bytes());
+            mix(&[0]);
+            buffer.clear();
+            // Checked before it is opened: opening a FIFO would block.
+            if crate::error::regular_file(f).is_ok()
+                && let Ok(file) = std::fs::File::open(f)
+            {
+                let _ = file.take(crate::error::MAX_FILE_BYTES).read_to_end(&mut buffer);
+            }
+            mix(&(buffer.len() as u64).to_le_bytes());
+            mix(&buffer);
         }
         format!("{} files, {h:016x}", self.files.len())
+    }
+
+    /// For each map, `(rank, count)`: how many earlier files of the set share its file stem,
+    /// and how many share it in all. What names its failure files the same way in every shard.
+    pub fn stem_ranks(&self) -> Vec<(usize, usize)> {
+        let stem = |p: &Path| p.file_stem().map(|s| s.to_os_string()).unwrap_or_default();
+        let mut counts: std::collections::HashMap<std::ffi::OsString, usize> = std::collections::HashMap::new();
+        let ranks: Vec<usize> = self
+            .files
+            .iter()
+            .map(|f| {
+                let n = counts.entry(stem(f)).or_insert(0);
+                *n += 1;
+                *n - 1
+            })
+            .collect();
+        self.files.iter().zip(ranks).map(|(f, rank)| (rank, counts[&stem(f)])).collect()
     }
 
     /// The file of map `index`.
     pub fn file(&self, index: usize) -> &Path {
         &self.files[index]
+    }
+
+    /// The errors of the maps that do not load for a robot of `body_radius`, in index order,
+    /// keeping no map.
+    pub fn check_all(&self, body_radius: f64) -> Vec<LoadError> {
+        self.files.iter().filter_map(|f| Map::load(f, body_radius).err()).collect()
     }
 
     /// Loads the maps of `indices` for a robot of `body_radius`: the loaded ones, and the

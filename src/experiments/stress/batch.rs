@@ -10,7 +10,7 @@ use crate::files::{OutputError, Outputs};
 use crate::guidance::{Polyline, planned_line};
 use crate::harness::{ControllerKind, RunSettings, run_map};
 use crate::paper::action_selection::SelectionRule;
-use crate::scenario::Map;
+use crate::scenario::{Map, MapSet};
 use crate::sim::{EpisodeResult, StepRecord};
 use rayon::prelude::*;
 use std::path::Path;
@@ -118,9 +118,10 @@ pub struct FailuresWritten {
 /// Stages every failing map of `outcome` in `dir` (the map, a shrunk copy, the config and a
 /// replay command: [`failure_texts`]), and the split failures under `dir/<controller>/`,
 /// shrinking on the current rayon pool. The files appear when `outputs` is committed; their
-/// names ([`failure_files`]) collide neither with each other nor with a file already there,
-/// and the commit refuses to replace one that appeared meanwhile. `preset` names the preset
-/// the config was read over.
+/// names ([`failure_files`], ranked among the map set `set` when the maps are files) collide
+/// neither with each other, nor across shards, nor with a file already there, and the commit
+/// refuses to replace one that appeared meanwhile. `preset` names the preset the config was
+/// read over.
 ///
 /// # Errors
 /// The first file that cannot be staged.
@@ -130,24 +131,31 @@ pub fn write_failures(
     maps: &[(usize, Map)],
     settings: &RunSettings,
     preset: &str,
+    set: Option<&MapSet>,
     outputs: &mut Outputs,
 ) -> Result<FailuresWritten, OutputError> {
     outputs.dir(dir)?;
+    let ranks = set.map(MapSet::stem_ranks);
+    let rank = |r: &EpisodeRecord| ranks.as_ref().and_then(|ranks| ranks.get(r.index).copied()).unwrap_or((0, 1));
     let failing: Vec<_> = failing(maps, &outcome.report).collect();
     let records: Vec<&EpisodeRecord> = failing.iter().map(|(_, r)| *r).collect();
-    let mut jobs: Vec<(FailureFiles, &EpisodeRecord, &Map, &RunSettings)> = failure_files(dir, &records)
+    let mut jobs: Vec<(FailureFiles, &EpisodeRecord, &Map, &RunSettings)> = failure_files(dir, &records, &rank)
         .into_iter()
         .zip(&failing)
         .map(|(files, (map, record))| (files, *record, *map, settings))
         .collect();
-    let mut subs: Vec<ControllerKind> = outcome.split_failures.iter().map(|s| s.controller).collect();
-    subs.dedup();
+    let mut subs: Vec<ControllerKind> = Vec::new();
+    for split in &outcome.split_failures {
+        if !subs.contains(&split.controller) {
+            subs.push(split.controller);
+        }
+    }
     for kind in subs {
         let sub = dir.join(kind.label());
         outputs.dir(&sub)?;
         let splits: Vec<&SplitFailure> = outcome.split_failures.iter().filter(|s| s.controller == kind).collect();
         let records: Vec<&EpisodeRecord> = splits.iter().map(|s| &s.record).collect();
-        for (files, split) in failure_files(&sub, &records).into_iter().zip(splits) {
+        for (files, split) in failure_files(&sub, &records, &rank).into_iter().zip(splits) {
             jobs.push((files, &split.record, &maps[split.position].1, &split.settings));
         }
     }

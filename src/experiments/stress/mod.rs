@@ -162,6 +162,15 @@ impl StressSpec {
     pub fn generate_all(&self) -> Result<Vec<(usize, Map)>, CrowdedError> {
         self.indices().into_par_iter().map(|i| self.map(i).map(|m| (i, m))).collect()
     }
+
+    /// Checks that every map of this shard can be generated, keeping none of them (for a
+    /// batch larger than one process holds: what a Slurm script submits).
+    ///
+    /// # Errors
+    /// The first map that cannot be generated.
+    pub fn check_all(&self) -> Result<(), CrowdedError> {
+        (self.shard.index..self.maps).into_par_iter().step_by(self.shard.count).try_for_each(|i| self.map(i).map(drop))
+    }
 }
 
 /// SplitMix64's finaliser (Steele, Lea, Flood 2014): a bijective 64-bit mix.

@@ -123,22 +123,30 @@ pub fn failure_stem(record: &EpisodeRecord) -> String {
     format!("{}-{}", name.unwrap_or_else(|| format!("seed-{}", record.seed)), record.outcome.label())
 }
 
-/// The files of each failure of `records` in `dir`: [`failure_stem`], with `-2`, `-3`, … added
-/// when two failures share a stem or a file of that name already exists, so that no failure
-/// overwrites another, or anything else.
-pub fn failure_files(dir: &Path, records: &[&EpisodeRecord]) -> Vec<FailureFiles> {
+/// The files of each failure of `records` in `dir`, named [`failure_stem`] with a suffix that
+/// neither collides with another failure nor replaces a file already there. `rank(record)` is
+/// `(rank, count)` of [`crate::scenario::MapSet::stem_ranks`] (`(0, 1)` for a generated map):
+/// the map of rank r tries `-k` for k = r + 1, r + 1 + count, r + 1 + 2·count, … (k = 1
+/// unwritten), so maps that share a stem never pick one name, even in shards run at once.
+pub fn failure_files(
+    dir: &Path,
+    records: &[&EpisodeRecord],
+    rank: &dyn Fn(&EpisodeRecord) -> (usize, usize),
+) -> Vec<FailureFiles> {
     let mut taken = std::collections::HashSet::new();
     records
         .iter()
         .map(|record| {
             let stem = failure_stem(record);
-            (1..)
+            let (first, stride) = rank(record);
+            (0..)
+                .map(|j| first + 1 + j * stride.max(1))
                 .map(|k| if k == 1 { stem.clone() } else { format!("{stem}-{k}") })
                 .map(|stem| FailureFiles::in_dir(dir, &stem))
                 .find(|files| {
                     files.all().iter().all(|f| std::fs::symlink_metadata(f).is_err()) && taken.insert(files.map.clone())
                 })
-                .expect("some disambiguator is free")
+                .expect("some suffix is free")
         })
         .collect()
 }

@@ -7,10 +7,11 @@ use crate::escape::{shell_line, shell_word};
 /// and `--json`, their paths absolute), run by `exe`, in `shards` shards writing to the
 /// absolute directory `results`.
 ///
-/// Each array task runs its shard (`--shard $SLURM_ARRAY_TASK_ID/N --json`) and retries it up
-/// to three times when it fails (exit status ≥ 2; 1 means a run collided, a result). The merge
-/// job runs after every task has ended (`afterany`), so a shard that failed three times is
-/// named by `merge` ("shards … of N are missing") instead of the merge never running.
+/// Each array task runs its shard (`--shard $SLURM_ARRAY_TASK_ID/N --json`), up to three
+/// times while it fails (exit status ≥ 2; 1 means a run collided, a result). The merge job
+/// runs after every task has ended (`afterany`), so a shard that failed three times is named
+/// by `merge` ("shards … of N are missing") instead of the merge never running. Reports are
+/// written as `….part` and renamed when whole, so a failed shard or merge leaves no report.
 /// `WAIT=1 bash script` waits for the merge and returns its exit status.
 ///
 /// Every word from the user goes through [`shell_word`], and the job scripts are quoted
@@ -32,6 +33,7 @@ pub fn script(exe: &str, args: &[String], shards: usize, results: &str) -> Strin
 set -euo pipefail
 RESULTS={dir}
 mkdir -p "$RESULTS"
+rm -f "$RESULTS/merged.json"
 ARRAY=$(sbatch --parsable --array=0-{last} --job-name=hybridnav-stress --output="$RESULTS/shard-%a.log" <<'TASK'
 #!/bin/bash
 RESULTS={dir}
@@ -52,7 +54,8 @@ MERGE=$(sbatch --parsable ${{WAIT:+--wait}} --dependency=afterany:"$ARRAY" --job
   --output="$RESULTS/merge.log" <<'MERGE'
 #!/bin/bash
 RESULTS={dir}
-{exe} merge "$RESULTS"/shard-*.json --json > "$RESULTS/merged.json"
+{exe} merge "$RESULTS"/shard-*.json --json > "$RESULTS/merged.json.part"
+mv "$RESULTS/merged.json.part" "$RESULTS/merged.json"
 MERGE
 )
 echo "submitted array $ARRAY ({shards} shards) and merge ${{MERGE%%;*}}; merged summary: $RESULTS/merged.json"
