@@ -75,7 +75,7 @@ pub enum MergeError {
     /// Shards of one batch missing, by index (the first few).
     #[error("shards {} of {count} are missing", list(.missing, *.total))]
     MissingShards {
-        /// The first missing shard indices (at most [`LISTED`]).
+        /// The first missing shard indices (at most ten).
         missing: Vec<usize>,
         /// How many are missing in all.
         total: usize,
@@ -97,7 +97,7 @@ pub enum MergeError {
 }
 
 /// The most shard indices a [`MergeError::MissingShards`] lists.
-pub const LISTED: usize = 10;
+const LISTED: usize = 10;
 
 fn list(indices: &[usize], total: usize) -> String {
     let shown: Vec<String> = indices.iter().map(usize::to_string).collect();
