@@ -134,6 +134,20 @@ pub fn distance_to_segment(c: Vec2, p0: Vec2, p1: Vec2) -> Real {
     (p0 + (p1 - p0) * closest_on_segment(p0, p1, c) - c).norm()
 }
 
+/// For each item, the index of its first exact copy: the lowest index whose key has the same
+/// bits (its own index when it has no copy before it). Items with the same bits give the same
+/// results to every computation, so a nearest-or-deepest query whose ties go to the lower index
+/// needs only the first copies. −0.0 and 0.0 count as different.
+pub fn first_copies<const N: usize>(keys: impl IntoIterator<Item = [Real; N]>) -> Vec<u32> {
+    let mut seen = rustc_hash::FxHashMap::<[u64; N], u32>::default();
+    keys.into_iter().enumerate().map(|(i, key)| *seen.entry(key.map(Real::to_bits)).or_insert(i as u32)).collect()
+}
+
+/// The indices whose item is its own first copy (see [`first_copies`]), increasing.
+pub fn distinct_of(first: &[u32]) -> Vec<u32> {
+    (0..first.len() as u32).filter(|&i| first[i as usize] == i).collect()
+}
+
 /// Cross product z-component a × b.
 #[inline]
 pub fn cross(a: Vec2, b: Vec2) -> Real {

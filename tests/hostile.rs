@@ -98,6 +98,27 @@ fn a_map_of_100_000_obstacles_runs_to_a_clean_end() {
     check_file(&file, None);
 }
 
+/// 10⁶ coincident obstacles (the loader's cap): checked and run to a clean end. Every spatial
+/// query once visited the whole pile from every disc or every step, so this took hours.
+#[test]
+fn a_million_coincident_obstacles_are_checked_and_run() {
+    let file = scratch("map-coincident.ron");
+    let pile = vec!["(x: 0.1, y: 0.03, radius: 0.02)"; 1_000_000].join(",");
+    let text = format!("(start: (x: 0.0, y: 0.0, heading: 0.0), target: (x: 0.2, y: 0.0), obstacles: [{pile}])");
+    std::fs::write(&file, text).unwrap();
+    let check = hybridnav(&["check", file.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&check.stdout);
+    assert!(matches!(check.status.code(), Some(0 | 1)), "{}", String::from_utf8_lossy(&check.stderr));
+    assert!(stdout.contains("1000000 obstacles") && stdout.contains("1000000 in 1 clusters"), "{stdout}");
+    assert!(stdout.contains("reachable"), "{stdout}");
+    let run = hybridnav(&["run", file.to_str().unwrap(), "--json"]);
+    assert!(matches!(run.status.code(), Some(0 | 1)), "{}", String::from_utf8_lossy(&run.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&run.stdout).expect("one JSON object");
+    assert_eq!(v["outcome"], "reached", "{v}");
+    assert!(v["verdict"].is_string() && v["min_clearance_m"].as_f64().is_some_and(|c| c > 0.0), "{v}");
+    std::fs::remove_file(&file).unwrap();
+}
+
 /// Random edits of a shipped map's text: inserted RON punctuation, deleted or duplicated
 /// spans, digits swapped for letters.
 fn mutated(text: String) -> impl Strategy<Value = String> {

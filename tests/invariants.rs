@@ -250,3 +250,148 @@ fn the_selection_watch_changes_no_result() {
     }
     assert!(big_watched >= 6, "the watch was seldom in use on the BARN worlds ({big_watched} of 12)");
 }
+
+/// Piles: a few discs (one in ten outsized), each drawn many times, half the draws exact copies,
+/// most others jittered by up to 1 mm, some by up to 3 cm (overlapping part of a pile), in
+/// random order (past 64 distinct discs the certificate searches its BVH).
+fn pile() -> impl Strategy<Value = Vec<Obstacle>> {
+    let radius = prop_oneof![9 => 0.002f64..0.05, 1 => Just(1.5)];
+    let base = proptest::collection::vec((-0.4f64..0.4, -0.4f64..0.4, radius), 1..7);
+    base.prop_flat_map(|base| {
+        let jitter = prop_oneof![
+            4 => Just((0.0, 0.0)),
+            3 => (-1e-3f64..1e-3, -1e-3f64..1e-3),
+            1 => (-0.03f64..0.03, -0.03f64..0.03)
+        ];
+        proptest::collection::vec((0..base.len(), jitter), 1..240).prop_map(move |draws| {
+            let place = |(k, (dx, dy)): (usize, (f64, f64))| Obstacle::new(base[k].0 + dx, base[k].1 + dy, base[k].2);
+            draws.into_iter().map(place).collect()
+        })
+    })
+}
+
+/// The components of the overlap graph by testing every pair: each disc labelled with the
+/// smallest index it is connected to (labels lowered along overlaps until none changes).
+fn components_by_pairs(centres: &[hybridnav::math::Vec2], radii: &[f64]) -> Vec<u32> {
+    let mut label: Vec<u32> = (0..centres.len() as u32).collect();
+    let mut changed = true;
+    while changed {
+        changed = false;
+        for i in 0..centres.len() {
+            for j in 0..centres.len() {
+                if i != j && (centres[i] - centres[j]).norm() < radii[i] + radii[j] && label[j] < label[i] {
+                    label[i] = label[j];
+                    changed = true;
+                }
+            }
+        }
+    }
+    label
+}
+
+/// Points around and inside a pile: at its discs' centres, and on a ring round the middle.
+fn probes(obstacles: &[Obstacle]) -> Vec<hybridnav::math::Vec2> {
+    use hybridnav::math::Vec2;
+    let mut points: Vec<Vec2> = obstacles.iter().step_by(7).map(|o| o.centre() + Vec2::new(0.013, -0.007)).collect();
+    points.extend((0..24).map(|k| {
+        let a = k as f64 * 0.7;
+        Vec2::new(a.cos(), a.sin()) * (0.03 + 0.02 * k as f64)
+    }));
+    points
+}
+
+proptest! {
+    #![proptest_config(crate::common::proptest_config(64))]
+
+    /// On piles of exact copies and jittered discs, `overlap_components` labels every disc as
+    /// the pairwise test does.
+    #[test]
+    fn overlap_components_on_piles_equals_the_pairwise_test(obstacles in pile(), grow in prop_oneof![Just(0.0), 0.0f64..0.05]) {
+        let centres: Vec<_> = obstacles.iter().map(|o| o.centre()).collect();
+        let radii: Vec<f64> = obstacles.iter().map(|o| o.radius + grow).collect();
+        prop_assert_eq!(hybridnav::interface::overlap_components(&centres, &radii), components_by_pairs(&centres, &radii));
+    }
+
+    /// On piles, the grid (which lists first copies only) selects and finds urgent exactly what
+    /// testing every obstacle does, ties to the lower index included.
+    #[test]
+    fn grid_queries_on_piles_equal_the_scans(obstacles in pile(), aim in 0.0f64..6.3) {
+        use hybridnav::math::Vec2;
+        use hybridnav::paper::action_selection::SelectionRule;
+        let config = Config::default();
+        let set = ObstacleSet::new(&obstacles, &config);
+        for p in probes(&obstacles) {
+            let target = p + Vec2::new(aim.cos(), aim.sin()) * 0.6;
+            let heading = Vec2::new((aim + 0.4).cos(), (aim + 0.4).sin());
+            for rule in [SelectionRule::Proposed, SelectionRule::Standard] {
+                let grid = reference::select_by_grid(&set, rule, p, target).map(|a| a.index);
+                let scan = reference::select_by_scan(&set, rule, p, target).map(|a| a.index);
+                prop_assert_eq!(grid, scan, "{:?} at {:?}", rule, p);
+            }
+            let grid = reference::deepest_urgent_by_grid(&set, p, heading);
+            let scan = reference::deepest_urgent_by_scan(&set, p, heading);
+            prop_assert_eq!(grid, scan, "urgent at {:?}", p);
+        }
+    }
+
+    /// On piles, the certificate (which searches first copies only) finds at every point the
+    /// smallest clearance of all the obstacles, at an obstacle with no earlier copy; and over a
+    /// drive through the pile, the smallest clearance of every obstacle at its closest point
+    /// of every step.
+    #[test]
+    fn the_certificate_on_piles_equals_every_obstacle_tested(obstacles in pile(), aim in 0.0f64..6.3) {
+        use hybridnav::math::Vec2;
+        use hybridnav::sim::Certificate;
+        let rr = Config::default().robot.body_radius;
+        let start = Vec2::new(aim.cos(), aim.sin()) * 0.6;
+        let mut certificate = Certificate::new(&obstacles, rr, 0.01, start);
+        let all = |p: Vec2| (0..obstacles.len()).map(|i| certificate.clearance_to(p, i)).fold(f64::INFINITY, f64::min);
+        for p in probes(&obstacles) {
+            let (best, index) = certificate.clearance_at(p);
+            let index = index.expect("obstacles");
+            prop_assert_eq!(best.to_bits(), all(p).to_bits(), "at {:?}", p);
+            prop_assert_eq!(certificate.clearance_to(p, index).to_bits(), best.to_bits());
+            prop_assert!(!obstacles[..index].contains(&obstacles[index]), "obstacle {} has an earlier copy", index);
+        }
+        // Straight through the middle, 2 mm a step.
+        let mut lowest = all(start);
+        let (mut p, step) = (start, -start.normalize() * 0.002);
+        for k in 1..=600 {
+            let next = p + step;
+            for (i, o) in obstacles.iter().enumerate() {
+                let s = hybridnav::math::closest_on_segment(p, next, o.centre());
+                lowest = lowest.min(certificate.clearance_to(p + (next - p) * s, i));
+            }
+            let _ = certificate.observe(k as f64 * 0.01, next);
+            prop_assert_eq!(certificate.last_clearance().to_bits(), certificate.clearance_at(next).0.to_bits());
+            p = next;
+        }
+        prop_assert_eq!(certificate.report().min_clearance.to_bits(), lowest.to_bits());
+    }
+
+    /// The planner's path does not change when copies of its discs, or discs inside them, are
+    /// added after them.
+    #[test]
+    fn copies_and_discs_inside_others_leave_the_plan_unchanged(
+        base in proptest::collection::vec((-0.5f64..0.5, -0.5f64..0.5, 0.03f64..0.15), 1..8),
+        copies in proptest::collection::vec((0usize..8, 0.0f64..1.0, 0.0f64..6.3, prop::bool::ANY), 0..40),
+    ) {
+        use hybridnav::guidance::{Disc, TangentGraph};
+        use hybridnav::math::Vec2;
+        let discs: Vec<Disc> = base.iter().map(|&(x, y, r)| Disc { centre: Vec2::new(x, y), radius: r }).collect();
+        let mut piled = discs.clone();
+        for &(k, depth, angle, inside) in &copies {
+            let d = discs[k % discs.len()];
+            piled.push(if inside {
+                let r = 0.5 * d.radius * depth.max(0.01);
+                Disc { centre: d.centre + Vec2::new(angle.cos(), angle.sin()) * ((d.radius - r) * 0.9 * depth), radius: r }
+            } else {
+                d
+            });
+        }
+        let (start, goal) = (Vec2::new(-1.0, 0.01), Vec2::new(1.0, -0.02));
+        let plain = TangentGraph::new(discs).plan_within(start, goal, hybridnav::guidance::DEFAULT_BUDGET);
+        let with = TangentGraph::new(piled).plan_within(start, goal, hybridnav::guidance::DEFAULT_BUDGET);
+        prop_assert_eq!(plain, with);
+    }
+}

@@ -218,3 +218,36 @@ fn the_rapier_plant_takes_a_clearance_for_one_step() {
     plant.step(push);
     assert!(plant.in_contact(), "a clearance held for more than one step");
 }
+
+/// A pile of 1000 exact copies is its one obstacle to everything: a blind drive into it
+/// (rapier's contacts, the certificate's collision), the hybrid controller round it (selection,
+/// urgency, the safety filter, the clusters) and a guided run end bit for bit as with the
+/// obstacle alone.
+#[test]
+fn a_pile_of_copies_runs_as_its_one_obstacle() {
+    use hybridnav::guidance::GuidanceMode;
+    use hybridnav::harness::{RunSettings, run_map};
+    use hybridnav::scenario::{Map, Point};
+    let mut guided = Config::default();
+    guided.guidance.mode = GuidanceMode::Roadmap;
+    let without_clocks = |mut r: hybridnav::sim::EpisodeResult| {
+        (r.controller_step_ns, r.planning_ms, r.wall_ms) = (0.0, 0.0, 0.0);
+        r
+    };
+    for (config, kind) in [
+        (Config::default(), ControllerKind::Fuzzy),
+        (Config::default(), ControllerKind::Hybrid),
+        (guided, ControllerKind::Hybrid),
+    ] {
+        for y in [0.005, 0.03] {
+            let obstacle = Obstacle::new(0.1, y, 0.02);
+            let start = Pose::new(0.0, 0.0, 0.0);
+            let one =
+                Map { name: None, start, target: Point { x: 0.2, y: 0.0 }, obstacles: vec![obstacle], barn: None };
+            let pile = Map { obstacles: vec![obstacle; 1000], ..one.clone() };
+            let settings = RunSettings::new(config.clone(), None, kind);
+            let (a, b) = (run_map(&one, &settings, |_| {}), run_map(&pile, &settings, |_| {}));
+            assert_eq!(without_clocks(a), without_clocks(b), "{kind:?} at y = {y}");
+        }
+    }
+}

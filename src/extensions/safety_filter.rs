@@ -23,7 +23,9 @@
 //! commands sent). For τ → 0 it is the first-order barrier.
 
 use crate::interface::SpatialGrid;
-use crate::math::{ParamError, Real, Vec2, check_non_negative, check_positive, l1_norm, rounding_allowance};
+use crate::math::{
+    ParamError, Real, Vec2, check_non_negative, check_positive, distinct_of, first_copies, l1_norm, rounding_allowance,
+};
 use crate::paper::robot::WheelSpeeds;
 use crate::scenario::Obstacle;
 use crate::scenario::clearance_scale;
@@ -134,8 +136,12 @@ impl SafetyFilter {
         let look = top_speed * (1.0 + lag * rate) / rate;
         let reaches: Vec<Real> = bodies.iter().map(|o| body_radius + o.radius + floor + look).collect();
         let centres: Vec<Vec2> = bodies.iter().map(Obstacle::centre).collect();
+        // NOTE: first copies only (as in `ObstacleSet`'s grid): an exact copy of a body gives
+        // the same bound and clearance, so it cannot move the minima, and a pile of n copies
+        // would cost every step n of them.
+        let first = first_copies(bodies.iter().map(|o| [o.x, o.y, o.radius]));
         Self {
-            grid: SpatialGrid::new(&centres, &reaches),
+            grid: SpatialGrid::over(&centres, &reaches, &distinct_of(&first)),
             bodies: bodies.to_vec(),
             body_radius,
             floor,

@@ -1,8 +1,13 @@
 //! A uniform grid over the planner's inflated discs: every disc is listed in each cell its
 //! bounding box touches, so a point or a segment meets every disc it could hit by visiting
-//! only the cells it lies in.
+//! only the cells it lies in. A cell lists its discs largest first (ties: the lower index).
+//!
+//! NOTE: each cell also keeps a circle holding all its discs, and the point and segment tests
+//! pass over a cell whose circle they miss: a pile of distinct discs fills one cell, and every
+//! segment the guide tested near it (twice a step) visited the whole pile. The same answers
+//! and the same cells walked.
 
-use crate::math::{Real, Vec2};
+use crate::math::{Real, Vec2, distance_to_segment};
 
 /// A disc the planner avoids: an obstacle grown by the robot's radius and clearance.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -26,25 +31,30 @@ pub(crate) struct DiscGrid {
     starts: Vec<u32>,
     items: Vec<u32>,
     big: Vec<u32>,
+    /// Per cell, a circle (centre, radius) holding every disc the cell lists (radius −∞ for
+    /// none).
+    covers: Vec<(Vec2, Real)>,
 }
 
 impl DiscGrid {
-    /// The grid over `discs`; the cell side is the median diameter, grown until the box holds at
-    /// most 4 cells per disc.
-    pub(crate) fn new(discs: &[Disc]) -> Self {
+    /// The grid over the discs `members` (increasing indices into `discs`); the others are
+    /// never visited. The cell side is the median diameter, grown until the box holds at most
+    /// 4 cells per disc.
+    pub(crate) fn over(discs: &[Disc], members: &[u32]) -> Self {
+        let each = || members.iter().map(|&i| (i, discs[i as usize]));
         let (mut lo, mut hi) = (Vec2::repeat(Real::INFINITY), Vec2::repeat(Real::NEG_INFINITY));
-        for d in discs {
+        for (_, d) in each() {
             lo = lo.inf(&(d.centre - Vec2::repeat(d.radius)));
             hi = hi.sup(&(d.centre + Vec2::repeat(d.radius)));
         }
-        if discs.is_empty() {
+        if members.is_empty() {
             (lo, hi) = (Vec2::zeros(), Vec2::zeros());
         }
-        let mut diameters: Vec<Real> = discs.iter().map(|d| 2.0 * d.radius).collect();
+        let mut diameters: Vec<Real> = each().map(|(_, d)| 2.0 * d.radius).collect();
         diameters.sort_by(Real::total_cmp);
         let span = hi - lo;
         let mut cell = diameters.get(diameters.len() / 2).copied().unwrap_or(1.0).max(1e-9);
-        let budget = (4 * discs.len()).max(1) as Real;
+        let budget = (4 * members.len()).max(1) as Real;
         while ((span.x / cell).floor() + 1.0) * ((span.y / cell).floor() + 1.0) > budget {
             cell *= 1.25;
         }
@@ -58,26 +68,43 @@ impl DiscGrid {
             starts: vec![0; (nx * ny) as usize + 1],
             items: Vec::new(),
             big: Vec::new(),
+            covers: Vec::with_capacity((nx * ny) as usize),
         };
         let mut lists: Vec<Vec<u32>> = vec![Vec::new(); (nx * ny) as usize];
-        for (i, d) in discs.iter().enumerate() {
+        for (i, d) in each() {
             let (x0, y0) = grid.coords(d.centre - Vec2::repeat(d.radius));
             let (x1, y1) = grid.coords(d.centre + Vec2::repeat(d.radius));
             if ((x1 - x0 + 1) * (y1 - y0 + 1)) as usize > MAX_CELLS_PER_DISC {
-                grid.big.push(i as u32);
+                grid.big.push(i);
                 continue;
             }
             for y in y0.max(0)..=y1.min(ny - 1) {
                 for x in x0.max(0)..=x1.min(nx - 1) {
-                    lists[(y * nx + x) as usize].push(i as u32);
+                    lists[(y * nx + x) as usize].push(i);
                 }
             }
         }
-        for (c, list) in lists.iter().enumerate() {
+        for (c, list) in lists.iter_mut().enumerate() {
+            // Stable: equal radii stay in index order.
+            list.sort_by(|&a, &b| discs[b as usize].radius.total_cmp(&discs[a as usize].radius));
             grid.starts[c + 1] = grid.starts[c] + list.len() as u32;
             grid.items.extend_from_slice(list);
+            grid.covers.push(cover(discs, list));
         }
         grid
+    }
+
+    /// Whether a disc listed in cell (`x`, `y`) may reach a query (a point or a segment) whose
+    /// distance from a point `distance` gives: false when the query lies at least the radius of
+    /// the cell's circle from its centre, or the cell is off the grid. The discs' own tests keep
+    /// EPS = 10⁻⁹ m, far more than the rounding here.
+    #[inline]
+    fn cover_reaches(&self, x: i64, y: i64, distance: impl FnOnce(Vec2) -> Real) -> bool {
+        if x < 0 || y < 0 || x >= self.nx || y >= self.ny {
+            return false;
+        }
+        let (centre, radius) = self.covers[(y * self.nx + x) as usize];
+        distance(centre) < radius + 1e-12
     }
 
     /// The cell of `p`. Truncation, not floor: the same for points in the box, and a point
@@ -125,7 +152,25 @@ impl DiscGrid {
     #[inline]
     pub(crate) fn any_near_point(&self, p: Vec2, mut visit: impl FnMut(usize) -> bool) -> bool {
         let (x, y) = self.coords(p);
-        self.cell_items(x, y).iter().any(|&i| visit(i as usize)) || self.big.iter().any(|&i| visit(i as usize))
+        let in_cell = self.cover_reaches(x, y, |c| (p - c).norm());
+        (in_cell && self.cell_items(x, y).iter().any(|&i| visit(i as usize)))
+            || self.big.iter().any(|&i| visit(i as usize))
+    }
+
+    /// Whether `visit` holds for some disc listed at `p` (in its cell, or among the discs
+    /// spanning many cells) whose radius exceeds `radius`; `discs` are the grid's. Only the
+    /// cell's larger discs are visited, largest first, up to the first that holds.
+    pub(crate) fn any_larger_at(
+        &self,
+        discs: &[Disc],
+        p: Vec2,
+        radius: Real,
+        mut visit: impl FnMut(usize) -> bool,
+    ) -> bool {
+        let (x, y) = self.coords(p);
+        let larger = |i: &&u32| discs[**i as usize].radius > radius;
+        self.cell_items(x, y).iter().take_while(larger).any(|&i| visit(i as usize))
+            || self.big.iter().filter(larger).any(|&i| visit(i as usize))
     }
 
     /// Calls `visit` with every disc listed in the cells of the box `lo`–`hi` (a disc may come
@@ -148,6 +193,7 @@ impl DiscGrid {
         if self.big.iter().any(|&i| visit(i as usize)) {
             return (true, 1);
         }
+        let near = |c: Vec2| distance_to_segment(c, a, b);
         let Some((a, b)) = self.clip(a, b) else { return (false, 1) };
         // Amanatides–Woo traversal of the cells the segment crosses.
         let (mut x, mut y) = self.coords(a);
@@ -166,7 +212,7 @@ impl DiscGrid {
         let mut walked = 0;
         for _ in 0..=budget {
             walked += 1;
-            if self.cell_items(x, y).iter().any(|&i| visit(i as usize)) {
+            if self.cover_reaches(x, y, near) && self.cell_items(x, y).iter().any(|&i| visit(i as usize)) {
                 return (true, walked);
             }
             if (x, y) == (x_end, y_end) {
@@ -182,4 +228,20 @@ impl DiscGrid {
         }
         (false, walked)
     }
+}
+
+/// A circle holding every disc of `list` (indices into `discs`): centred in the box of their
+/// centres, out to the farthest rim; radius −∞ for an empty list.
+fn cover(discs: &[Disc], list: &[u32]) -> (Vec2, Real) {
+    if list.is_empty() {
+        return (Vec2::zeros(), Real::NEG_INFINITY);
+    }
+    let (mut lo, mut hi) = (Vec2::repeat(Real::INFINITY), Vec2::repeat(Real::NEG_INFINITY));
+    for &i in list {
+        lo = lo.inf(&discs[i as usize].centre);
+        hi = hi.sup(&discs[i as usize].centre);
+    }
+    let centre = 0.5 * (lo + hi);
+    let rim = |&i: &u32| (discs[i as usize].centre - centre).norm() + discs[i as usize].radius;
+    (centre, list.iter().map(rim).fold(Real::NEG_INFINITY, Real::max))
 }

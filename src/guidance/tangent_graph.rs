@@ -15,9 +15,17 @@
 //! search reaches it, so the cost is the number of discs the search touches times the number of
 //! discs, not the number of pairs. Tangent points strictly inside another disc are dropped;
 //! a disc inside another is dropped whole. Touching is allowed (clearance exactly δ).
+//!
+//! NOTE: a dropped disc is not even gridded, so a pile costs what its outermost discs cost
+//! (10⁶ coincident discs made every segment test, and the search for the discs inside others,
+//! visit all 10⁶). Segment tests always passed over it; a point EPS inside it is EPS inside the
+//! disc holding it, which the point tests see, unless that is the disc they skip, whose
+//! boundary the point lies on (a tangent point), outside every disc it holds. An exact copy
+//! changes no answer at all; a disc inside a larger one at most where a tangent point or an
+//! arc's end lies within EPS of a boundary.
 
 use super::disc_grid::{Disc, DiscGrid};
-use crate::math::{Real, Vec2, distance_to_segment};
+use crate::math::{Real, Vec2, distance_to_segment, distinct_of, first_copies};
 use rustc_hash::FxHashMap;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -109,29 +117,20 @@ struct Ring {
 #[derive(Debug, Clone)]
 pub struct TangentGraph {
     discs: Vec<Disc>,
+    /// The grid over the kept discs (those not inside another).
     grid: DiscGrid,
     /// Discs lying inside another one (never on a shortest path).
     inside: Vec<bool>,
+    /// The kept discs, increasing.
+    kept: Vec<u32>,
 }
 
 impl TangentGraph {
     /// The planner over `discs` (already grown by Rr + δ).
     pub fn new(discs: Vec<Disc>) -> Self {
-        let grid = DiscGrid::new(&discs);
-        let inside = (0..discs.len())
-            .map(|i| {
-                let d = discs[i];
-                let mut inside = false;
-                grid.for_each_in_box(d.centre, d.centre, |k| {
-                    let o = discs[k];
-                    let contains = (o.centre - d.centre).norm() + d.radius <= o.radius;
-                    // Of two equal discs, the lower index stays.
-                    inside |= k != i && contains && (o.radius > d.radius || o.centre != d.centre || k < i);
-                });
-                inside
-            })
-            .collect();
-        Self { discs, grid, inside }
+        let inside = inside_another(&discs);
+        let kept: Vec<u32> = (0..discs.len() as u32).filter(|&i| !inside[i as usize]).collect();
+        Self { grid: DiscGrid::over(&discs, &kept), discs, inside, kept }
     }
 
     /// The grown discs.
@@ -154,11 +153,11 @@ impl TangentGraph {
     }
 
     /// Whether `a`–`b` stays outside every disc but those `ignored` (and those inside
-    /// another), and the grid cells the test walked.
+    /// another, which the grid does not hold), and the grid cells the test walked.
     fn segment_free_counted(&self, a: Vec2, b: Vec2, ignored: impl Fn(usize) -> bool) -> (bool, u64) {
         let (hit, walked) = self.grid.any_near_segment(a, b, |k| {
             let d = self.discs[k];
-            !self.inside[k] && !ignored(k) && distance_to_segment(d.centre, a, b) < d.radius - EPS
+            !ignored(k) && distance_to_segment(d.centre, a, b) < d.radius - EPS
         });
         (!hit, walked)
     }
@@ -176,6 +175,25 @@ impl TangentGraph {
     pub fn plan(&self, start: Vec2, goal: Vec2) -> Option<PlannedPath> {
         self.plan_within(start, goal, DEFAULT_BUDGET).ok()
     }
+}
+
+/// Which of `discs` lie inside another: an exact copy of a lower-indexed one (of two equal
+/// discs, the lower index stays), or a disc inside a larger one (|Co − Cd| + Rd ≤ Ro). Of two
+/// discs of one radius whose centres differ, neither lies inside the other, however close.
+///
+/// NOTE: only first copies are gridded and queried, and a query tests only the larger discs
+/// of its cell (cells list theirs largest first): a pile of n copies, or of n discs of one
+/// radius, costs n, not n².
+fn inside_another(discs: &[Disc]) -> Vec<bool> {
+    let first = first_copies(discs.iter().map(|d| [d.centre.x, d.centre.y, d.radius]));
+    let grid = DiscGrid::over(discs, &distinct_of(&first));
+    let held = |i: usize| {
+        let d = discs[i];
+        grid.any_larger_at(discs, d.centre, d.radius, |k| {
+            (discs[k].centre - d.centre).norm() + d.radius <= discs[k].radius
+        })
+    };
+    (0..discs.len()).map(|i| first[i] as usize != i || held(i)).collect()
 }
 
 /// Work one plan may do by default, in disc pairs examined plus grid cells walked by segment
@@ -334,7 +352,7 @@ impl<'a> Search<'a> {
         if self.free(self.start, self.goal, [NO_DISC; 2]) {
             self.relax(START, GOAL, (self.goal - self.start).norm(), 0);
         }
-        for i in 0..g.discs.len() as u32 {
+        for &i in &g.kept {
             for side in 0..2 {
                 if let Some(t) = self.endpoint_tangent(self.start, i, side) {
                     let id = self.node((START | 0x8000_0000, i, side), t, i, START);
@@ -422,8 +440,8 @@ impl<'a> Search<'a> {
             })
         };
         let mut found: Vec<u32> = Vec::new();
-        for j in 0..g.discs.len() as u32 {
-            if j == i || g.inside[j as usize] {
+        for &j in &g.kept {
+            if j == i {
                 continue;
             }
             let (lo, hi) = (i.min(j), i.max(j));

@@ -3,10 +3,14 @@
 //! paper's action-selection query (§3.2) over it. It holds no controller's switches: what a
 //! controller adds on top (urgency, keeping the active obstacle, the CBF filter) lives with
 //! that controller.
+//!
+//! The grid leaves out exact copies of an earlier obstacle (the same centre, radius and Rc,
+//! bit for bit): a copy gives every test the same numbers as its first copy, so it never wins
+//! a nearest-or-deepest choice whose ties go to the lower index, nor moves a minimum.
 
 use super::SpatialGrid;
 use super::clusters::overlap_components;
-use crate::math::{Real, Vec2, l1_norm};
+use crate::math::{Real, Vec2, distinct_of, first_copies, l1_norm};
 use crate::paper::action_selection::{Annoyance, SelectionRule, annoyance, nearest_annoying};
 use crate::scenario::{Map, Obstacle};
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -103,10 +107,13 @@ impl ObstacleSet {
         let centres: Vec<Vec2> = obstacles.iter().map(Obstacle::centre).collect();
         let extent =
             obstacles.iter().zip(&convergence_radii).map(|(o, rc)| l1_norm(o.centre()) + rc).fold(0.0, Real::max);
+        // NOTE: the grid lists first copies only: a pile of n exact copies would otherwise
+        // cost every query n tests, and a copy never changes an answer (module doc).
+        let first = first_copies(obstacles.iter().zip(&convergence_radii).map(|(o, &rc)| [o.x, o.y, o.radius, rc]));
         Self {
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
             extent,
-            grid: SpatialGrid::new(&centres, &reaches),
+            grid: SpatialGrid::over(&centres, &reaches, &distinct_of(&first)),
             clusters: overlap_components(&centres, &convergence_radii),
             obstacles: obstacles.to_vec(),
             convergence_radii,
@@ -171,7 +178,9 @@ impl ObstacleSet {
     }
 
     /// Calls `visit` with every obstacle within about one grid cell (at least 2·(Rc + ξ)) of
-    /// `p`, and some farther ones: the neighbourhood a local planner needs.
+    /// `p`, and some farther ones: the neighbourhood a local planner needs. Exact copies of an
+    /// earlier obstacle are left out (module doc): a caller must not count obstacles, and
+    /// must break ties towards the lower index.
     #[inline]
     pub fn for_each_near(&self, p: Vec2, visit: impl FnMut(usize)) {
         self.grid.for_each_near(p, visit);

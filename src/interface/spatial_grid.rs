@@ -36,9 +36,17 @@ impl SpatialGrid {
     /// most 4 cells per item. So one obstacle of radius 10⁵ m among small ones neither makes
     /// the cells huge nor puts every item in one cell.
     pub fn new(centres: &[Vec2], reaches: &[Real]) -> Self {
+        let all: Vec<u32> = (0..centres.len() as u32).collect();
+        Self::over(centres, reaches, &all)
+    }
+
+    /// [`SpatialGrid::new`] over the items `items` (increasing indices into `centres` and
+    /// `reaches`) alone: the others are never visited. With every item, the same grid.
+    pub fn over(centres: &[Vec2], reaches: &[Real], items: &[u32]) -> Self {
         debug_assert_eq!(centres.len(), reaches.len());
-        let always = outsized(reaches);
-        let gridded: Vec<usize> = (0..centres.len()).filter(|i| !always.contains(&(*i as u32))).collect();
+        let always = outsized(reaches, items);
+        let gridded: Vec<usize> =
+            items.iter().map(|&i| i as usize).filter(|i| !always.contains(&(*i as u32))).collect();
         let (mut lo, mut hi) = (Vec2::repeat(Real::INFINITY), Vec2::repeat(Real::NEG_INFINITY));
         for &i in &gridded {
             lo = lo.inf(&centres[i]);
@@ -146,6 +154,29 @@ impl SpatialGrid {
         Some(block)
     }
 
+    /// How many cells the grid has: [`SpatialGrid::for_each_cell_around`]'s cell numbers are
+    /// below it.
+    pub fn cell_count(&self) -> usize {
+        self.nx * self.ny
+    }
+
+    /// Calls `visit` with each of the 3×3 cells around `p` that lie on the grid, by its number
+    /// and its items (the items [`SpatialGrid::for_each_in_cells`] visits, cell by cell): for
+    /// a caller that keeps state per cell.
+    #[inline]
+    pub fn for_each_cell_around(&self, p: Vec2, mut visit: impl FnMut(usize, &[u32])) {
+        let (cx, cy) = self.coords(p);
+        if cx < -1 || cy < -1 || cx > self.nx as i64 || cy > self.ny as i64 {
+            return;
+        }
+        for iy in (cy - 1).max(0)..=(cy + 1).min(self.ny as i64 - 1) {
+            for ix in (cx - 1).max(0)..=(cx + 1).min(self.nx as i64 - 1) {
+                let c = self.cell_index((ix, iy));
+                visit(c, &self.items[self.starts[c] as usize..self.starts[c + 1] as usize]);
+            }
+        }
+    }
+
     /// Calls `visit` with every item within its reach of `p` (and some others): the gridded
     /// items of the 3×3 cells around `p`, then the outsized ones.
     #[inline]
@@ -157,16 +188,16 @@ impl SpatialGrid {
     }
 }
 
-/// The indices of up to [`MAX_ALWAYS`] items whose reach exceeds [`OUTSIZED`] × the median,
-/// largest first (ties by index, so the choice is deterministic).
-fn outsized(reaches: &[Real]) -> Vec<u32> {
-    if reaches.len() < 8 {
+/// The indices of up to [`MAX_ALWAYS`] of `items` whose reach exceeds [`OUTSIZED`] × their
+/// median, largest first (ties by index, so the choice is deterministic).
+fn outsized(reaches: &[Real], items: &[u32]) -> Vec<u32> {
+    if items.len() < 8 {
         return Vec::new();
     }
-    let mut sorted: Vec<Real> = reaches.to_vec();
+    let mut sorted: Vec<Real> = items.iter().map(|&i| reaches[i as usize]).collect();
     sorted.sort_by(Real::total_cmp);
     let median = sorted[sorted.len() / 2];
-    let mut big: Vec<u32> = (0..reaches.len() as u32).filter(|&i| reaches[i as usize] > OUTSIZED * median).collect();
+    let mut big: Vec<u32> = items.iter().copied().filter(|&i| reaches[i as usize] > OUTSIZED * median).collect();
     big.sort_by(|&a, &b| reaches[b as usize].total_cmp(&reaches[a as usize]).then(a.cmp(&b)));
     big.truncate(MAX_ALWAYS);
     big.sort_unstable();

@@ -2,12 +2,12 @@
 //! through a BVH on big ones), extended over the continuous motion between steps.
 
 use crate::math::glam_boundary::to_glam;
-use crate::math::{Real, Vec2, closest_on_segment, l1_norm, rounding_allowance};
+use crate::math::{Real, Vec2, closest_on_segment, distinct_of, first_copies, l1_norm, rounding_allowance};
 use crate::scenario::Obstacle;
 use crate::scenario::clearance_scale;
 use parry2d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry2d_f64::math::{Pose as GlamPose, Vector as GlamVec2};
-use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
+use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhNode};
 use parry2d_f64::query::{self, PointQuery, ShapeCastOptions};
 use parry2d_f64::shape::Ball;
 use serde::Serialize;
@@ -65,9 +65,10 @@ pub struct CertificateReport {
     pub contact: Option<Contact>,
 }
 
-/// Up to this many obstacles the certificate scans them (the nearest clearance, and the swept
-/// step's exact pass) instead of searching its BVH: on maps this small a scan costs less than
-/// the search. `hybridnav bench` times the certificate step (docs/performance.md).
+/// Up to this many obstacles (first copies, see [`Certificate`]) the certificate scans them
+/// (the nearest clearance, and the swept step's exact pass) instead of searching its BVH: on
+/// maps this small a scan costs less than the search. `hybridnav bench` times the certificate
+/// step (docs/performance.md).
 pub const SCAN_LIMIT: usize = 64;
 
 /// On a map searched through the BVH, obstacles farther than this beyond the nearest one \[m\]
@@ -77,14 +78,24 @@ const NEAREST_WINDOW: Real = 0.05;
 /// The per-step certificate for one map: the obstacles, their boxes and a parry BVH over them,
 /// the nearest obstacle tracked from step to step, and the running minimum. Allocation-free
 /// after [`Certificate::new`].
+///
+/// NOTE: the boxes, the BVH and the scans hold first copies only, the obstacles no earlier
+/// one equals bit for bit. A copy has its first copy's clearance everywhere, so it never is
+/// the nearest (ties go to the lower index) nor lowers a minimum; but a pile of n copies made
+/// every step's search visit all n, and, the second nearest being as near as the nearest, kept
+/// [`Nearest`] from ever holding. Without copies, the same leaves as before.
 pub struct Certificate {
     obstacles: Vec<Obstacle>,
+    /// The first copies (increasing indices): the obstacles searched.
+    distinct: Vec<u32>,
     bvh: Bvh,
-    /// The obstacles' boxes, the BVH's leaves.
+    /// The boxes of the first copies, the BVH's leaves (leaf k is obstacle `distinct[k]`).
     aabbs: Vec<Aabb>,
     body_radius: Real,
     safety_margin: Real,
     max_obstacle_radius: Real,
+    /// The smallest obstacle radius (∞ without obstacles).
+    min_obstacle_radius: Real,
     /// The largest |x| + |y| + r of an obstacle, plus Rr: the scale of [`rounding_allowance`].
     extent: Real,
     prev: (Real, Vec2, Real),
@@ -120,20 +131,24 @@ impl Nearest {
 impl Certificate {
     /// Builds the BVH over `obstacles` and starts the run at `start` (time 0).
     pub fn new(obstacles: &[Obstacle], body_radius: Real, safety_margin: Real, start: Vec2) -> Self {
-        let aabbs: Vec<Aabb> = obstacles
+        let distinct = distinct_of(&first_copies(obstacles.iter().map(|o| [o.x, o.y, o.radius])));
+        let aabbs: Vec<Aabb> = distinct
             .iter()
-            .map(|o| {
+            .map(|&i| {
+                let o = &obstacles[i as usize];
                 let r = GlamVec2::splat(o.radius);
                 Aabb::new(to_glam(o.centre()) - r, to_glam(o.centre()) + r)
             })
             .collect();
         let mut certificate = Self {
             obstacles: obstacles.to_vec(),
+            distinct,
             bvh: Bvh::from_leaves(BvhBuildStrategy::default(), &aabbs),
             aabbs,
             body_radius,
             safety_margin,
             max_obstacle_radius: obstacles.iter().map(|o| o.radius).fold(0.0, Real::max),
+            min_obstacle_radius: obstacles.iter().map(|o| o.radius).fold(Real::INFINITY, Real::min),
             extent: clearance_scale(obstacles, body_radius),
             prev: (0.0, start, Real::INFINITY),
             step_floor: Real::INFINITY,
@@ -182,7 +197,7 @@ impl Certificate {
 
     /// [`Certificate::clearance_at`], with the second smallest separation when a scan found it.
     fn nearest_two(&self, p: Vec2) -> (Real, Option<usize>, Option<Real>) {
-        if self.obstacles.len() <= SCAN_LIMIT
+        if self.distinct.len() <= SCAN_LIMIT
             && let Some((best, index, second)) = self.separation_scan(p)
         {
             return (best, index, Some(second));
@@ -218,17 +233,39 @@ impl Certificate {
     }
 
     /// A lower bound of the second smallest clearance at `p`, from the BVH, where obstacle
-    /// `index` has the smallest, `best`: exact among the obstacles whose box meets the box
-    /// within [`NEAREST_WINDOW`] of that clearance, and the window when none does.
+    /// `index` has the smallest, `best`: exact when it is within [`NEAREST_WINDOW`] of that
+    /// clearance, the window otherwise.
+    ///
+    /// NOTE: a best-first search rather than every obstacle in the window's box: in a pile of
+    /// distinct discs the second nearest is always about as near as the nearest, so this runs
+    /// nearly every step, and the box held the whole pile. The same value.
     fn second_by_bvh(&self, p: Vec2, best: Real, index: usize) -> Real {
-        let allowance = self.allowance_at(p);
-        let half = GlamVec2::splat((best + NEAREST_WINDOW).max(0.0) + self.body_radius + allowance);
-        let around = Aabb::new(to_glam(p) - half, to_glam(p) + half);
-        self.bvh
-            .intersect_aabb(&around)
-            .filter(|&leaf| leaf as usize != index)
-            .map(|leaf| self.clearance_to(p, leaf as usize))
-            .fold(best + NEAREST_WINDOW, Real::min)
+        let (point, allowance) = (to_glam(p), self.allowance_at(p));
+        let window = best + NEAREST_WINDOW;
+        let other = |leaf: u32, _| {
+            let i = self.distinct[leaf as usize] as usize;
+            (i != index).then(|| self.clearance_to(p, i))
+        };
+        let second = self.bvh.find_best(window, |node, _| self.node_bound(&node.aabb(), point, allowance), other);
+        second.map_or(window, |(_, c)| c.min(window))
+    }
+
+    /// A lower bound of the clearance at `point` of every obstacle whose box lies in `aabb` (a
+    /// BVH node's): the larger of the box's distance less Rr (or −(Rr + the largest radius)
+    /// inside it), and the distance to the box the centres lie in (`aabb` shrunk by the
+    /// smallest radius) less Rr, the largest radius and `allowance`.
+    ///
+    /// NOTE: the second bound is the one that prunes in a pile: seen from a corner, a pile's
+    /// box is up to 0.41 radii nearer than its discs, more than the spread of their centres, so
+    /// a search by the box alone visited every disc of the pile.
+    #[inline]
+    fn node_bound(&self, aabb: &Aabb, point: GlamVec2, allowance: Real) -> Real {
+        let (rr, r_max) = (self.body_radius, self.max_obstacle_radius);
+        let d = aabb.distance_to_local_point(point, true);
+        let by_box = if d > 0.0 { d - rr } else { -(rr + r_max) };
+        let shrink = GlamVec2::splat(self.min_obstacle_radius);
+        let gap = (aabb.mins + shrink - point).max(point - (aabb.maxs - shrink)).max(GlamVec2::ZERO);
+        by_box.max(gap.length() - rr - r_max - allowance)
     }
 
     /// The smallest separation at `p` and its obstacle, and the second smallest, when the
@@ -239,7 +276,8 @@ impl Certificate {
         let rr = self.body_radius;
         let allowance = self.allowance_at(p);
         let (mut best, mut best_index, mut second) = (Real::INFINITY, None, Real::INFINITY);
-        for (i, o) in self.obstacles.iter().enumerate() {
+        for &i in &self.distinct {
+            let (i, o) = (i as usize, &self.obstacles[i as usize]);
             // A slack far above rounding: a skipped obstacle is apart and farther.
             let reach = (second + rr + o.radius) * (1.0 + 1e-9) + allowance;
             if (o.centre() - p).norm_squared() >= reach * reach {
@@ -257,19 +295,14 @@ impl Certificate {
 
     /// [`Certificate::clearance_at`] by best-first search of the BVH.
     fn clearance_by_bvh(&self, p: Vec2) -> (Real, Option<usize>) {
-        let point = to_glam(p);
-        let rr = self.body_radius;
-        let deepest = rr + self.max_obstacle_radius;
+        let (point, allowance) = (to_glam(p), self.allowance_at(p));
         let best = self.bvh.find_best(
             Real::INFINITY,
-            |node, _| {
-                let d = node.aabb().distance_to_local_point(point, true);
-                if d > 0.0 { d - rr } else { -deepest }
-            },
-            |leaf, _| Some(self.clearance_to(p, leaf as usize)),
+            |node, _| self.node_bound(&node.aabb(), point, allowance),
+            |leaf, _| Some(self.clearance_to(p, self.distinct[leaf as usize] as usize)),
         );
         match best {
-            Some((leaf, c)) => (c, Some(leaf as usize)),
+            Some((leaf, c)) => (c, Some(self.distinct[leaf as usize] as usize)),
             None => (Real::INFINITY, None),
         }
     }
@@ -314,27 +347,7 @@ impl Certificate {
             self.step_floor = bound.min(c1);
             return self.step_floor;
         }
-        let (mut lowest, mut lowest_s, mut lowest_i) = (c1, 1.0, i1);
-        let reach = GlamVec2::splat(self.body_radius + threshold.max(0.0) + bend);
-        let lo = to_glam(p0).min(to_glam(p1)) - reach;
-        let hi = to_glam(p0).max(to_glam(p1)) + reach;
-        let swept = Aabb::new(lo, hi);
-        let mut visit = |leaf: usize| {
-            let o = &self.obstacles[leaf];
-            let s = closest_on_segment(p0, p1, o.centre());
-            let interior = if s > 0.0 && s < 1.0 { bend } else { 0.0 };
-            let c = self.clearance_to(p0 + (p1 - p0) * s, leaf) - interior;
-            if c < lowest {
-                (lowest, lowest_s, lowest_i) = (c, s, Some(leaf));
-            }
-        };
-        // The obstacles whose box meets the swept box: by a scan of the same boxes for a small
-        // map (in index order), from the BVH for a big one.
-        if self.obstacles.len() <= SCAN_LIMIT {
-            self.aabbs.iter().enumerate().filter(|(_, b)| b.intersects(&swept)).for_each(|(i, _)| visit(i));
-        } else {
-            self.bvh.intersect_aabb(&swept).for_each(|leaf| visit(leaf as usize));
-        }
+        let (lowest, lowest_s, lowest_i) = self.lowest_near_step((p0, p1), bend, threshold, (c1, i1));
         let time = t0 + (t1 - t0) * lowest_s;
         self.record_min(lowest, time, lowest_i);
         // An obstacle whose box misses the swept box stays farther than the threshold.
@@ -353,6 +366,62 @@ impl Certificate {
             self.mark_collision(contact_time, index, at);
         }
         lowest
+    }
+
+    /// The lowest clearance over the motion from `p0` to `p1` (bent by up to `bend`) of the
+    /// obstacles whose box meets the step's box grown by Rr + `threshold` + `bend`, where along
+    /// the chord (s ∈ [0, 1]) and which obstacle; `end` (the clearance at `p1` and its
+    /// obstacle, at s = 1) when none is lower. By a scan of the boxes for a small map (in index
+    /// order), by best-first search of the BVH for a big one.
+    ///
+    /// NOTE: the search rather than every obstacle whose box meets the step's: a robot nearing a
+    /// pile of distinct discs sets a new minimum nearly every step, and the step's box then held
+    /// the whole pile. Clearance is 1-Lipschitz, so a node's bound at the chord's middle less
+    /// half the chord and `bend` bounds it along the whole step. The same minimum.
+    fn lowest_near_step(
+        &self,
+        (p0, p1): (Vec2, Vec2),
+        bend: Real,
+        threshold: Real,
+        end: (Real, Option<usize>),
+    ) -> (Real, Real, Option<usize>) {
+        let reach = GlamVec2::splat(self.body_radius + threshold.max(0.0) + bend);
+        let lo = to_glam(p0).min(to_glam(p1)) - reach;
+        let hi = to_glam(p0).max(to_glam(p1)) + reach;
+        let swept = Aabb::new(lo, hi);
+        let along = |i: usize| {
+            let s = closest_on_segment(p0, p1, self.obstacles[i].centre());
+            let interior = if s > 0.0 && s < 1.0 { bend } else { 0.0 };
+            (self.clearance_to(p0 + (p1 - p0) * s, i) - interior, s)
+        };
+        let distinct = &self.distinct;
+        if distinct.len() <= SCAN_LIMIT {
+            let (mut lowest, mut lowest_s, mut lowest_i) = (end.0, 1.0, end.1);
+            for (_, &i) in self.aabbs.iter().zip(distinct).filter(|(b, _)| b.intersects(&swept)) {
+                let (c, s) = along(i as usize);
+                if c < lowest {
+                    (lowest, lowest_s, lowest_i) = (c, s, Some(i as usize));
+                }
+            }
+            return (lowest, lowest_s, lowest_i);
+        }
+        let middle = to_glam(0.5 * (p0 + p1));
+        let slack = 0.5 * (p1 - p0).norm() + bend;
+        let allowance = self.allowance_at(p0).max(self.allowance_at(p1));
+        let bound = |node: &BvhNode, _| {
+            let aabb = node.aabb();
+            if aabb.intersects(&swept) { self.node_bound(&aabb, middle, allowance) - slack } else { Real::INFINITY }
+        };
+        let leaf = |leaf: u32, _| {
+            self.aabbs[leaf as usize].intersects(&swept).then(|| along(distinct[leaf as usize] as usize).0)
+        };
+        match self.bvh.find_best(end.0, bound, leaf) {
+            Some((leaf, c)) => {
+                let i = distinct[leaf as usize] as usize;
+                (c, along(i).1, Some(i))
+            }
+            None => (end.0, 1.0, end.1),
+        }
     }
 
     /// parry's time of impact of the robot ball moving from p0 (t0) to p1 (t1) against

@@ -4,7 +4,7 @@ use super::Plant;
 use super::far_pairs;
 use super::region::Regions;
 use crate::math::glam_boundary::{from_glam, to_glam};
-use crate::math::{Pose, Real, Vec2};
+use crate::math::{Pose, Real, Vec2, distinct_of, first_copies};
 use crate::paper::robot::WheelSpeeds;
 use crate::scenario::Obstacle;
 use crate::sim::SimParams;
@@ -72,9 +72,13 @@ impl RobotBody {
         // NOTE: one compound collider holds the map's obstacles: the broad phase then keeps
         // two leaves per map instead of one per obstacle, and its per-step refit, which walks
         // every leaf of a shared world, costs what the robots cost.
+        // NOTE: first copies only: an exact copy of a ball is the same solid, and n copies in
+        // one place gave the narrow phase n manifolds to make and the solver n constraints
+        // for one contact. Without copies, the same compound.
         let obstacles = (!obstacles.is_empty()).then(|| {
-            let balls = obstacles
-                .iter()
+            let balls = distinct_of(&first_copies(obstacles.iter().map(|o| [o.x, o.y, o.radius])))
+                .into_iter()
+                .map(|i| &obstacles[i as usize])
                 .map(|o| (rapier2d_f64::math::Pose::from_translation(to_glam(o.centre())), SharedShape::ball(o.radius)))
                 .collect();
             let collider = ColliderBuilder::compound(balls).translation(to_glam(offset)).friction(0.0).restitution(0.0);
