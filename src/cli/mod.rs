@@ -2,6 +2,7 @@
 //! before any work starts; nothing is written unless the inputs were valid.
 
 mod batch;
+mod falsify;
 mod import;
 mod single;
 
@@ -38,6 +39,8 @@ enum Command {
     Gen(GenArgs),
     /// Run many generated maps in parallel and summarise them.
     Stress(StressArgs),
+    /// Search a map's neighbourhood for a failure (cross-entropy method, or random sampling).
+    Falsify(falsify::FalsifyArgs),
     /// Combine `stress --json` shard reports into the unsharded summary.
     Merge(MergeArgs),
     /// Time the controller, plant and certificate on this machine (a few seconds).
@@ -260,6 +263,7 @@ pub fn run() -> Result<ExitCode> {
         Command::Gen(args) => batch::gen_command(args),
         Command::Stress(args) => batch::stress_command(args),
         Command::Merge(args) => batch::merge_command(args),
+        Command::Falsify(args) => falsify::falsify_command(args),
         Command::Bench(args) => bench_command(args),
         Command::Sweep(args) => batch::sweep_command(args),
         Command::Ablate(args) => batch::ablate_command(args),

@@ -189,3 +189,53 @@ pub fn plot_sweep(report: &crate::experiments::sweep::SweepReport) -> Result<Str
     }
     Ok(svg)
 }
+
+/// A search's curve as SVG: the lowest value so far (a line) and each generation's lowest
+/// (points) against the episodes run, with the base map's value as a dashed line.
+pub fn plot_search(report: &crate::experiments::falsify::FalsifyReport) -> Result<String, PlotError> {
+    let line: Vec<(Real, Real)> = report
+        .generations
+        .iter()
+        .filter(|g| g.best_so_far.is_finite())
+        .map(|g| (g.episodes as Real, g.best_so_far))
+        .collect();
+    let points: Vec<(Real, Real)> =
+        report.generations.iter().filter(|g| g.lowest.is_finite()).map(|g| (g.episodes as Real, g.lowest)).collect();
+    let values = points.iter().map(|p| p.1).chain([report.base_value]);
+    let (lo, hi) = values.fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    let pad = ((hi - lo) * 0.05).max(1e-6);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (720, 400)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!("{} search: lowest {} so far", report.method.label(), report.objective.label()),
+                ("sans-serif", 18),
+            )
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(64)
+            .build_cartesian_2d(0.0..(report.episodes.max(1) as Real), (lo - pad)..(hi + pad))
+            .map_err(err)?;
+        chart.configure_mesh().x_desc("episodes").y_desc(report.objective.label()).draw().map_err(err)?;
+        let blue = RGBColor(30, 90, 220);
+        chart
+            .draw_series(LineSeries::new(line, blue.stroke_width(2)))
+            .map_err(err)?
+            .label("lowest so far")
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], blue.stroke_width(2)));
+        let grey = RGBColor(120, 120, 120);
+        chart.draw_series(points.iter().map(|&p| Circle::new(p, 3, grey.filled()))).map_err(err)?;
+        let red = RGBColor(220, 60, 40);
+        let base = vec![(0.0, report.base_value), (report.episodes as Real, report.base_value)];
+        chart
+            .draw_series(LineSeries::new(base, red.stroke_width(1)))
+            .map_err(err)?
+            .label("base map")
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(1)));
+        chart.configure_series_labels().background_style(WHITE).border_style(BLACK).draw().map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}

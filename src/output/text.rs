@@ -236,3 +236,35 @@ pub fn map_check(label: &str, check: &MapCheck, config: &Config) -> String {
     });
     text
 }
+
+/// The `falsify` summary as text.
+pub fn falsify_summary(r: &crate::experiments::falsify::FalsifyReport) -> String {
+    let best = r.best.as_ref().map_or("none".to_owned(), |b| {
+        format!(
+            "{:.6} ({} {}, clearance {:.4} m, episode {})",
+            b.value,
+            b.episode.outcome.label(),
+            b.episode.verdict.label(),
+            b.episode.min_clearance_m,
+            b.episode.index + 1
+        )
+    });
+    let first = r.first_failure.map_or("none".to_owned(), |f| format!("episode {f}"));
+    format!(
+        "falsify ({}, {}): {} episodes of {} dimensions, population {}, seed {}\n  falsified {}, first {first}; {} runs failed ({} collisions), {} maps impossible\n  base map {:.6}; lowest {best}\n  lowest clearance {:.4} m\n  {:.1} episodes/s ({:.2} s wall)",
+        r.method.label(),
+        r.objective.label(),
+        r.episodes,
+        r.dimensions,
+        r.population,
+        r.seed,
+        r.failures,
+        r.failed_runs,
+        r.collisions,
+        r.impossible,
+        r.base_value,
+        r.lowest_clearance_m,
+        r.episodes_per_s,
+        r.wall_time_s,
+    )
+}

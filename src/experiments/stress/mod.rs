@@ -53,6 +53,9 @@ pub struct EpisodeRecord {
     pub min_clearance_m: f64,
     /// Control steps.
     pub steps: usize,
+    /// Distance from the robot to the target when the run ended \[m\].
+    #[serde(default)]
+    pub final_distance_m: f64,
     /// Largest tracking error during avoidance \[m\].
     pub max_tracking_error_m: f64,
     /// Mean tracking error during avoidance \[m\].
@@ -96,6 +99,7 @@ impl EpisodeRecord {
             sim_time_s: r.sim_time_s,
             min_clearance_m: r.certificate.min_clearance,
             steps: r.steps,
+            final_distance_m: r.final_distance_m,
             max_tracking_error_m: r.max_tracking_error_m,
             mean_tracking_error_m: r.mean_tracking_error_m,
             controller_step_ns: r.controller_step_ns,

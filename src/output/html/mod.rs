@@ -165,9 +165,38 @@ pub fn replay_page(data: &ReplayData) -> String {
 
 /// The report page of a batch, with a replay of each failure in `failures` (by episode index).
 pub fn report_page(report: &StressReport, text: &str, failures: &BTreeMap<usize, ReplayData>) -> String {
+    episodes_page("hybridnav stress report", text, "", report, failures)
+}
+
+/// The report page of a search: its summary, the search curve (`curve_svg`, drawn by
+/// [`crate::output::plot::plot_search`]), and a table of the failing `episodes` it kept, each
+/// with its replay in `failures`.
+pub fn falsify_page(
+    text: &str,
+    curve_svg: &str,
+    episodes: &[crate::experiments::stress::EpisodeRecord],
+    failures: &BTreeMap<usize, ReplayData>,
+) -> String {
+    #[derive(serde::Serialize)]
+    struct Rows<'a> {
+        episodes: &'a [crate::experiments::stress::EpisodeRecord],
+    }
+    let figure = format!("<figure class=\"hn-curve\" id=\"hn-curve\">{curve_svg}</figure>\n");
+    episodes_page("hybridnav falsify report", text, &figure, &Rows { episodes }, failures)
+}
+
+/// A page of `text`, an optional `figure` (trusted HTML), the histograms and sortable table of
+/// `report.episodes`, and a replay of each failure in `failures`.
+fn episodes_page(
+    title: &str,
+    text: &str,
+    figure: &str,
+    report: &impl serde::Serialize,
+    failures: &BTreeMap<usize, ReplayData>,
+) -> String {
     let failures: BTreeMap<String, &ReplayData> = failures.iter().map(|(k, v)| (k.to_string(), v)).collect();
     format!(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>hybridnav stress report</title><style>{STYLE}</style></head>\n<body>\n<script>{ERRORS}</script>\n<h1>hybridnav stress report</h1>\n<pre class=\"hn-summary\" id=\"hn-summary\">{summary}</pre>\n<div class=\"hn-hists\"><canvas id=\"hn-hist-path\" width=\"420\" height=\"160\"></canvas><canvas id=\"hn-hist-clearance\" width=\"420\" height=\"160\"></canvas></div>\n<h2>Episodes</h2><p>Click a column to sort; failures are shaded, with a replay.</p>\n<table id=\"hn-table\" class=\"hn-table\"></table>\n<h2>Replay</h2>\n<div id=\"hn-replay\" class=\"hn-replay\"><p>Choose a failure's replay in the table.</p></div>\n<script type=\"application/json\" id=\"hn-report\">{report}</script>\n<script type=\"application/json\" id=\"hn-failures\">{failures}</script>\n<script>{REPLAY_JS}\n{REPORT_JS}\nhnReport();</script>\n</body></html>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{title}</title><style>{STYLE}</style></head>\n<body>\n<script>{ERRORS}</script>\n<h1>{title}</h1>\n<pre class=\"hn-summary\" id=\"hn-summary\">{summary}</pre>\n{figure}<div class=\"hn-hists\"><canvas id=\"hn-hist-path\" width=\"420\" height=\"160\"></canvas><canvas id=\"hn-hist-clearance\" width=\"420\" height=\"160\"></canvas></div>\n<h2>Episodes</h2><p>Click a column to sort; failures are shaded, with a replay.</p>\n<table id=\"hn-table\" class=\"hn-table\"></table>\n<h2>Replay</h2>\n<div id=\"hn-replay\" class=\"hn-replay\"><p>Choose a failure's replay in the table.</p></div>\n<script type=\"application/json\" id=\"hn-report\">{report}</script>\n<script type=\"application/json\" id=\"hn-failures\">{failures}</script>\n<script>{REPLAY_JS}\n{REPORT_JS}\nhnReport();</script>\n</body></html>\n",
         summary = escape(text),
         report = embed(report),
         failures = embed(&failures),
