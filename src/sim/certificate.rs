@@ -83,7 +83,7 @@ const NEAREST_WINDOW: Real = 0.05;
 /// one equals bit for bit. A copy has its first copy's clearance everywhere, so it never is
 /// the nearest (ties go to the lower index) nor lowers a minimum; but a pile of n copies made
 /// every step's search visit all n, and, the second nearest being as near as the nearest, kept
-/// [`Nearest`] from ever holding. Without copies, the same leaves as before.
+/// the nearest-obstacle cache from ever holding. Without copies, the same leaves as before.
 pub struct Certificate {
     obstacles: Vec<Obstacle>,
     /// The first copies (increasing indices): the obstacles searched.
