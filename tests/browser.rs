@@ -279,3 +279,37 @@ fn gif_animates_the_run() {
     let (first, last) = (robots[0], robots[robots.len() - 1]);
     assert!((first.0 - last.0).hypot(first.1 - last.1) > 100.0, "the robot crosses the picture: {first:?} → {last:?}");
 }
+
+/// The `falsify --html` page loads without a script error, lists the failures it kept, each with
+/// a replay that opens, and carries the search curve.
+#[test]
+fn falsify_page_lists_and_replays_what_the_search_found() {
+    let Some(browser) = browser_or_skip("falsify page") else { return };
+    let dir = scratch("falsify");
+    let map = dir.join("base.ron");
+    let out = hybridnav(&["gen", "--seed", "10417302387917868542", "-o", map.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0));
+    let html = dir.join("search.html");
+    let out = hybridnav(&[
+        "falsify",
+        map.to_str().unwrap(),
+        "--preset",
+        "paper",
+        "--budget",
+        "100",
+        "--keep",
+        "4",
+        "--html",
+        html.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let best = report["best"]["episode"]["index"].as_u64().unwrap();
+    let dom = dump_dom(&browser, &dir, &format!("{}#replay={best}", file_url(&html)));
+    assert_eq!(attribute(&dom, "ready"), Some("1"));
+    assert_eq!(attribute(&dom, "error"), None, "a script error: {:?}", attribute(&dom, "error"));
+    assert_eq!(dom.matches("<tr data-index=").count(), 4, "the four failures kept");
+    assert_eq!(attribute(&dom, "replaying"), Some(best.to_string().as_str()), "the best failure's replay opened");
+    assert!(dom.contains("id=\"hn-curve\"") && dom.contains("lowest so far"), "the search curve");
+}

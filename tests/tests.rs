@@ -21,6 +21,8 @@ mod config;
 mod escape;
 /// Each extension's switch is live; the latch, urgency and gate contracts.
 mod extensions;
+/// `hybridnav falsify`: the search against random sampling, replayable, deterministic.
+mod falsify;
 /// Tables 1–2, the sign check, the fast inference path against eq. (5)–(6).
 mod fuzzy_tables;
 /// Global guidance: the tangent-graph planner against brute force and grid A*, unreachable

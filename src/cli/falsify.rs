@@ -167,6 +167,7 @@ pub(crate) fn falsify_command(args: FalsifyArgs) -> Result<ExitCode> {
         seed: args.seed,
         settings,
         world_batch: args.world_batch,
+        keep: args.keep,
     };
     let bar = ProgressBar::new(args.budget as u64);
     bar.set_style(
@@ -180,8 +181,6 @@ pub(crate) fn falsify_command(args: FalsifyArgs) -> Result<ExitCode> {
     let (report, mut found) = pool.install(|| falsify(&spec, &tick));
     bar.finish_and_clear();
     let label = args.map.as_deref().map_or_else(|| format!("seed-{}", args.map_seed), |p| map_label(&spec.base, p));
-    found.sort_by(|a, b| a.value.total_cmp(&b.value).then(a.episode.index.cmp(&b.episode.index)));
-    found.truncate(args.keep);
     for f in &mut found {
         let stem = label.chars().map(|c| if c.is_ascii_alphanumeric() || "._-".contains(c) { c } else { '_' });
         f.map.name = Some(format!("{}-falsify-{}", stem.collect::<String>(), f.episode.index + 1));

@@ -95,6 +95,8 @@ pub struct FalsifySpec {
     pub settings: RunSettings,
     /// Episodes per shared rapier world (`None`: the default).
     pub world_batch: Option<usize>,
+    /// How many of the episodes that falsified are kept with their maps (the lowest values).
+    pub keep: usize,
 }
 
 /// The best episode the search found.
@@ -230,10 +232,16 @@ pub fn falsifies(objective: Objective, e: &EpisodeRecord) -> bool {
 pub fn robustness(objective: Objective, e: &EpisodeRecord, start_distance: Real, time_limit: Real) -> Real {
     let penalty = |weight: Real| if falsifies(objective, e) { weight } else { 0.0 };
     match objective {
-        Objective::Clearance => e.min_clearance_m.min(1.0),
+        Objective::Clearance => e.min_clearance_m.min(1.0) - penalty(e.final_distance_m / start_distance.max(1e-9)),
         Objective::Progress => 1.0 - e.final_distance_m / start_distance.max(1e-9) - penalty(1.0),
         Objective::Time => -e.sim_time_s - penalty(time_limit),
     }
+}
+
+/// The `keep` lowest values of `found` (ties: the earlier episode), lowest first.
+fn keep_lowest(found: &mut Vec<Found>, keep: usize) {
+    found.sort_by(|a, b| a.value.total_cmp(&b.value).then(a.episode.index.cmp(&b.episode.index)));
+    found.truncate(keep);
 }
 
 /// A standard normal deviate by Box–Muller on the top 53 bits (the same for a seed whatever
@@ -251,10 +259,13 @@ struct Cem {
 }
 
 /// CEM's share of a generation refitted to, smoothing, first and smallest σ.
-const ELITE_SHARE: Real = 0.25;
-const SMOOTHING: Real = 0.7;
-const SIGMA_START: Real = 0.5;
+const ELITE_SHARE: Real = 0.2;
+const SMOOTHING: Real = 0.9;
+const SIGMA_START: Real = 1.0;
 const SIGMA_MIN: Real = 0.02;
+
+/// Episodes random sampling runs per batch (a multiple of the population).
+const RANDOM_ROUND: usize = 1024;
 
 impl Cem {
     fn new(d: usize) -> Self {
@@ -282,7 +293,8 @@ impl Cem {
 }
 
 /// Runs the search of `spec` on the current rayon pool, calling `tick(episodes, best)` after
-/// each generation. Returns the report and every episode that falsified, with its map.
+/// each generation. Returns the report and the [`FalsifySpec::keep`] episodes that falsified
+/// with the lowest values, with their maps, lowest first.
 pub fn falsify(spec: &FalsifySpec, tick: &dyn Fn(usize, Real)) -> (FalsifyReport, Vec<Found>) {
     let started = std::time::Instant::now();
     let d = spec.space.dimensions(&spec.base);
@@ -325,17 +337,25 @@ pub fn falsify(spec: &FalsifySpec, tick: &dyn Fn(usize, Real)) -> (FalsifyReport
     let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
     let mut cem = Cem::new(d);
     let mut found = Vec::new();
+    let mut best_so_far = Real::INFINITY;
     while report.episodes < spec.budget {
-        let size = spec.population.min(spec.budget - report.episodes);
+        // CEM needs each generation's values before the next; random sampling does not, so it
+        // runs up to RANDOM_ROUND episodes a batch (the same points in the same order).
+        let round = match spec.method {
+            Method::Cem => spec.population,
+            Method::Random => spec.population * RANDOM_ROUND.div_ceil(spec.population),
+        };
+        let size = round.min(spec.budget - report.episodes);
         let points: Vec<Vec<Real>> = (0..size)
             .map(|_| match spec.method {
                 Method::Cem => cem.sample(&mut rng),
-                Method::Random => (0..d).map(|_| 2.0 * ((rng.next_u64() >> 11) as Real / (1u64 << 53) as Real) - 1.0).collect(),
+                Method::Random => {
+                    (0..d).map(|_| 2.0 * ((rng.next_u64() >> 11) as Real / (1u64 << 53) as Real) - 1.0).collect()
+                }
             })
             .collect();
         let first = report.episodes;
         let mut runnable = Vec::with_capacity(size);
-        let mut scored: Vec<(Vec<Real>, Real)> = Vec::with_capacity(size);
         for (k, x) in points.iter().enumerate() {
             let map = spec.space.apply(&spec.base, x);
             if map.validate(body_radius).is_ok() {
@@ -343,41 +363,45 @@ pub fn falsify(spec: &FalsifySpec, tick: &dyn Fn(usize, Real)) -> (FalsifyReport
             }
         }
         let maps: Vec<Map> = runnable.iter().map(|(_, m)| m.clone()).collect();
-        let records = batch(runnable);
         let mut values = vec![Real::INFINITY; size];
-        for (record, map) in records.into_iter().zip(maps) {
+        let mut falsified = vec![false; size];
+        for (record, map) in batch(runnable).into_iter().zip(maps) {
             let k = record.index - first;
             values[k] = value(&record);
             report.lowest_clearance_m = report.lowest_clearance_m.min(record.min_clearance_m);
             report.failed_runs += usize::from(record.failed());
             report.collisions += usize::from(record.verdict == crate::sim::Verdict::Collision);
             if falsifies(spec.objective, &record) {
+                falsified[k] = true;
                 report.failures += 1;
                 report.first_failure = Some(report.first_failure.map_or(record.index + 1, |f| f.min(record.index + 1)));
                 found.push(Found { episode: record.clone(), value: values[k], map });
+                if found.len() > 2 * spec.keep.max(1) {
+                    keep_lowest(&mut found, spec.keep);
+                }
             }
             if report.best.as_ref().is_none_or(|b| values[k] < b.value) {
                 report.best = Some(Best { value: values[k], point: points[k].clone(), episode: record });
             }
         }
         report.impossible += values.iter().filter(|v| v.is_infinite()).count();
-        for (x, v) in points.into_iter().zip(&values) {
-            scored.push((x, *v));
+        // One summary per `population` episodes, in order, whatever the round's size.
+        let mut failures_so_far = report.failures - falsified.iter().filter(|&&f| f).count();
+        for (g, (chunk, flags)) in values.chunks(spec.population).zip(falsified.chunks(spec.population)).enumerate() {
+            let lowest = chunk.iter().copied().fold(Real::INFINITY, Real::min);
+            best_so_far = best_so_far.min(lowest);
+            failures_so_far += flags.iter().filter(|&&f| f).count();
+            let end = first + g * spec.population + chunk.len();
+            report.generations.push(GenerationSummary { episodes: end, lowest, best_so_far, failures_so_far });
         }
         report.episodes += size;
-        let lowest = values.iter().copied().fold(Real::INFINITY, Real::min);
-        let best_so_far = report.best.as_ref().map_or(Real::INFINITY, |b| b.value);
-        report.generations.push(GenerationSummary {
-            episodes: report.episodes,
-            lowest,
-            best_so_far,
-            failures_so_far: report.failures,
-        });
         if spec.method == Method::Cem {
+            let scored: Vec<(Vec<Real>, Real)> = points.into_iter().zip(values).collect();
             cem.refit(&scored);
         }
         tick(report.episodes, best_so_far);
     }
+    keep_lowest(&mut found, spec.keep);
     report.wall_time_s = started.elapsed().as_secs_f64();
     report.episodes_per_s = if report.wall_time_s > 0.0 { report.episodes as f64 / report.wall_time_s } else { 0.0 };
     (report, found)
