@@ -182,8 +182,10 @@ pub(crate) fn falsify_command(args: FalsifyArgs) -> Result<ExitCode> {
     bar.finish_and_clear();
     let label = args.map.as_deref().map_or_else(|| format!("seed-{}", args.map_seed), |p| map_label(&spec.base, p));
     for f in &mut found {
-        let stem = label.chars().map(|c| if c.is_ascii_alphanumeric() || "._-".contains(c) { c } else { '_' });
-        f.map.name = Some(format!("{}-falsify-{}", stem.collect::<String>(), f.episode.index + 1));
+        // Episode numbers as in the JSON and the page (`index`, from 0); no dot, which a file
+        // stem would cut at.
+        let stem = label.chars().map(|c| if c.is_ascii_alphanumeric() || "_-".contains(c) { c } else { '_' });
+        f.map.name = Some(format!("{}-falsify-{}", stem.collect::<String>(), f.episode.index));
         f.episode.map = f.map.name.clone();
     }
     if let Some(dir) = &args.failures {

@@ -142,7 +142,8 @@ pub struct FalsifyReport {
     pub population: usize,
     /// Episodes run (impossible maps included).
     pub episodes: usize,
-    /// Maps the search built that were impossible (not run).
+    /// Maps the search built that were impossible: not run (an obstacle over the start or the
+    /// target), or without a path under guidance (`unreachable`). Neither counts as falsified.
     pub impossible: usize,
     /// Episodes that falsified the objective's property ([`falsifies`]: a collision, the target
     /// not reached, a timeout).
@@ -276,8 +277,13 @@ impl Cem {
         self.mean.iter().zip(&self.sigma).map(|(m, s)| (m + s * gaussian(rng)).clamp(-1.0, 1.0)).collect()
     }
 
-    /// Refits to the lowest quarter of `scored` (point, value), smoothed.
+    /// Refits to the lowest [`ELITE_SHARE`] of the points of `scored` (point, value) that ran
+    /// (an impossible map's value is infinite), smoothed; a generation of none leaves it be.
     fn refit(&mut self, scored: &[(Vec<Real>, Real)]) {
+        let scored: Vec<&(Vec<Real>, Real)> = scored.iter().filter(|(_, v)| v.is_finite()).collect();
+        if scored.is_empty() {
+            return;
+        }
         let mut order: Vec<usize> = (0..scored.len()).collect();
         order.sort_by(|&a, &b| scored[a].1.total_cmp(&scored[b].1).then(a.cmp(&b)));
         let elite = ((scored.len() as Real * ELITE_SHARE).ceil() as usize).clamp(1, scored.len());
@@ -299,9 +305,12 @@ pub fn falsify(spec: &FalsifySpec, tick: &dyn Fn(usize, Real)) -> (FalsifyReport
     let started = std::time::Instant::now();
     let d = spec.space.dimensions(&spec.base);
     let body_radius = spec.settings.config.robot.body_radius;
-    let start_distance = (spec.base.target.to_vec() - spec.base.start.position()).norm();
     let time_limit = spec.settings.config.episode.time_limit;
-    let value = |e: &EpisodeRecord| robustness(spec.objective, e, start_distance, time_limit);
+    // Each map's own start–target distance: the start and target may have moved.
+    let value = |e: &EpisodeRecord, map: &Map| {
+        let start_distance = (map.target.to_vec() - map.start.position()).norm();
+        robustness(spec.objective, e, start_distance, time_limit)
+    };
     let batch = |maps: Vec<(usize, Map)>| {
         let stress = StressSpec {
             maps: spec.budget + 1,
@@ -327,7 +336,7 @@ pub fn falsify(spec: &FalsifySpec, tick: &dyn Fn(usize, Real)) -> (FalsifyReport
         failed_runs: 0,
         collisions: 0,
         first_failure: None,
-        base_value: value(&base_episode),
+        base_value: value(&base_episode, &spec.base),
         best: None,
         lowest_clearance_m: Real::INFINITY,
         generations: Vec::new(),
@@ -367,7 +376,10 @@ pub fn falsify(spec: &FalsifySpec, tick: &dyn Fn(usize, Real)) -> (FalsifyReport
         let mut falsified = vec![false; size];
         for (record, map) in batch(runnable).into_iter().zip(maps) {
             let k = record.index - first;
-            values[k] = value(&record);
+            if record.outcome == crate::sim::Outcome::Unreachable {
+                continue; // no path for the robot's disc: as impossible as an obstacle on the start
+            }
+            values[k] = value(&record, &map);
             report.lowest_clearance_m = report.lowest_clearance_m.min(record.min_clearance_m);
             report.failed_runs += usize::from(record.failed());
             report.collisions += usize::from(record.verdict == crate::sim::Verdict::Collision);
@@ -376,7 +388,7 @@ pub fn falsify(spec: &FalsifySpec, tick: &dyn Fn(usize, Real)) -> (FalsifyReport
                 report.failures += 1;
                 report.first_failure = Some(report.first_failure.map_or(record.index + 1, |f| f.min(record.index + 1)));
                 found.push(Found { episode: record.clone(), value: values[k], map });
-                if found.len() > 2 * spec.keep.max(1) {
+                if found.len() > spec.keep.max(1).saturating_mul(2) {
                     keep_lowest(&mut found, spec.keep);
                 }
             }

@@ -196,11 +196,19 @@ pub fn plot_search(report: &crate::experiments::falsify::FalsifyReport) -> Resul
     let line: Vec<(Real, Real)> = report
         .generations
         .iter()
+        .step_by(report.generations.len().div_ceil(2000).max(1))
         .filter(|g| g.best_so_far.is_finite())
         .map(|g| (g.episodes as Real, g.best_so_far))
         .collect();
-    let points: Vec<(Real, Real)> =
-        report.generations.iter().filter(|g| g.lowest.is_finite()).map(|g| (g.episodes as Real, g.lowest)).collect();
+    // At most about 2000 generations' points, evenly thinned: the page stays small.
+    let stride = report.generations.len().div_ceil(2000).max(1);
+    let points: Vec<(Real, Real)> = report
+        .generations
+        .iter()
+        .step_by(stride)
+        .filter(|g| g.lowest.is_finite())
+        .map(|g| (g.episodes as Real, g.lowest))
+        .collect();
     let values = points.iter().map(|p| p.1).chain([report.base_value]);
     let (lo, hi) = values.fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     let pad = ((hi - lo) * 0.05).max(1e-6);

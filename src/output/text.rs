@@ -241,15 +241,15 @@ pub fn map_check(label: &str, check: &MapCheck, config: &Config) -> String {
 pub fn falsify_summary(r: &crate::experiments::falsify::FalsifyReport) -> String {
     let best = r.best.as_ref().map_or("none".to_owned(), |b| {
         format!(
-            "{:.6} ({} {}, clearance {:.4} m, episode {})",
+            "{:.6} ({} {}, clearance {:.4} m, episode #{})",
             b.value,
             b.episode.outcome.label(),
             b.episode.verdict.label(),
             b.episode.min_clearance_m,
-            b.episode.index + 1
+            b.episode.index
         )
     });
-    let first = r.first_failure.map_or("none".to_owned(), |f| format!("episode {f}"));
+    let first = r.first_failure.map_or("none".to_owned(), |f| format!("after {f} episodes"));
     format!(
         "falsify ({}, {}): {} episodes of {} dimensions, population {}, seed {}\n  falsified {}, first {first}; {} runs failed ({} collisions), {} maps impossible\n  base map {:.6}; lowest {best}\n  lowest clearance {:.4} m\n  {:.1} episodes/s ({:.2} s wall)",
         r.method.label(),
