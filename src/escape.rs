@@ -23,13 +23,18 @@ pub fn is_control(c: char) -> bool {
 /// assert_eq!(printable("a\nb\u{1b}]0;pwned\u{7}"), "a\\u{a}b\\u{1b}]0;pwned\\u{7}");
 /// ```
 pub fn printable(text: &str) -> Cow<'_, str> {
+    replace_controls(text, |c, out| out.push_str(&format!("\\u{{{:x}}}", u32::from(c))))
+}
+
+/// `text` with each control character written by `write`; `text` itself when it has none.
+fn replace_controls(text: &str, write: impl Fn(char, &mut String)) -> Cow<'_, str> {
     if !text.chars().any(is_control) {
         return Cow::Borrowed(text);
     }
-    let mut out = String::with_capacity(text.len() + 8);
+    let mut out = String::with_capacity(text.len() + 12);
     for c in text.chars() {
         if is_control(c) {
-            out.push_str(&format!("\\u{{{:x}}}", u32::from(c)));
+            write(c, &mut out);
         } else {
             out.push(c);
         }
@@ -54,21 +59,12 @@ pub fn printable_lines(text: &str) -> Cow<'_, str> {
 /// assert_eq!(inert_json("{\"name\":\"a\u{9b}b\"}"), "{\"name\":\"a\\u009bb\"}");
 /// ```
 pub fn inert_json(json: &str) -> Cow<'_, str> {
-    if !json.chars().any(is_control) {
-        return Cow::Borrowed(json);
-    }
-    let mut out = String::with_capacity(json.len() + 12);
-    for c in json.chars() {
-        if is_control(c) {
-            let mut units = [0u16; 2];
-            for unit in c.encode_utf16(&mut units) {
-                out.push_str(&format!("\\u{unit:04x}"));
-            }
-        } else {
-            out.push(c);
+    replace_controls(json, |c, out| {
+        let mut units = [0u16; 2];
+        for unit in c.encode_utf16(&mut units) {
+            out.push_str(&format!("\\u{unit:04x}"));
         }
-    }
-    Cow::Owned(out)
+    })
 }
 
 /// `word` quoted for bash so that it stays one word, taken literally: words made only of

@@ -201,12 +201,17 @@ impl MapSetArgs {
 
     /// The worker pool of `--jobs` threads.
     fn pool(&self) -> Result<rayon::ThreadPool> {
-        let jobs = self.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-        if jobs == 0 {
-            bail!("--jobs must be at least 1");
-        }
-        rayon::ThreadPoolBuilder::new().num_threads(jobs).build().context("cannot start the worker threads")
+        worker_pool(self.jobs)
     }
+}
+
+/// The worker pool of `--jobs J` threads (default: all cores).
+pub(crate) fn worker_pool(jobs: Option<usize>) -> Result<rayon::ThreadPool> {
+    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if jobs == 0 {
+        bail!("--jobs must be at least 1");
+    }
+    rayon::ThreadPoolBuilder::new().num_threads(jobs).build().context("cannot start the worker threads")
 }
 
 #[derive(Args)]

@@ -4,9 +4,9 @@ use super::{ConfigArg, Controller, DisturbanceArgs, Selection, emit_json, emit_t
 use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
 use hybridnav::experiments::falsify::{FalsifySpec, Method, Objective, SearchSpace, falsify};
-use hybridnav::experiments::stress::{FailureRun, failure_files, failure_texts, settings_of};
+use hybridnav::experiments::stress::{FailureRun, failure_files, stage_failures};
 use hybridnav::files::Outputs;
-use hybridnav::harness::{RunSettings, run_map};
+use hybridnav::harness::RunSettings;
 use hybridnav::scenario::{Map, generate};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
@@ -144,11 +144,7 @@ pub(crate) fn falsify_command(args: FalsifyArgs) -> Result<ExitCode> {
         outputs.dir(dir)?;
         Outputs::check_writable(dir)?;
     }
-    let jobs = args.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if jobs == 0 {
-        bail!("--jobs must be at least 1");
-    }
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
+    let pool = super::batch::worker_pool(args.jobs)?;
     let settings = RunSettings::new(config, args.selection.map(Into::into), args.controller.into());
     let spec = FalsifySpec {
         base,
@@ -191,36 +187,15 @@ pub(crate) fn falsify_command(args: FalsifyArgs) -> Result<ExitCode> {
     if let Some(dir) = &args.failures {
         let records: Vec<_> = found.iter().map(|f| &f.episode).collect();
         let files = failure_files(dir, &records, &|_| (0, 1));
-        let preset = args.config.preset_label();
-        let texts: Vec<_> = pool.install(|| {
-            use rayon::prelude::*;
-            files
-                .par_iter()
-                .zip(&found)
-                .map(|(files, f)| failure_texts(files, &f.episode, &f.map, &spec.settings, preset))
-                .collect()
-        });
-        for text in texts {
-            for (path, contents) in text? {
-                let slot = outputs.create_new(&path)?;
-                outputs.write(slot, contents.as_bytes())?;
-            }
-        }
+        let jobs: Vec<_> =
+            files.into_iter().zip(&found).map(|(files, f)| (files, &f.episode, &f.map, &spec.settings)).collect();
+        pool.install(|| stage_failures(&jobs, args.config.preset_label(), &mut outputs))?;
     }
     let text = hybridnav::output::text::falsify_summary(&report);
     if let Some(slot) = html {
         let runs: Vec<FailureRun> = pool.install(|| {
             use rayon::prelude::*;
-            found
-                .par_iter()
-                .map(|f| {
-                    let settings = settings_of(&f.episode, &spec.settings);
-                    let mut steps = Vec::new();
-                    let result = run_map(&f.map, &settings, |r| steps.push(*r));
-                    let planned = hybridnav::guidance::planned_line(&f.map, &settings.config);
-                    FailureRun { record: f.episode.clone(), map: &f.map, settings, result, steps, planned }
-                })
-                .collect()
+            found.par_iter().map(|f| FailureRun::of(&f.map, &f.episode, &spec.settings)).collect()
         });
         let replays = hybridnav::output::html::failure_replays(&runs);
         let curve = hybridnav::output::plot::plot_search(&report)?;

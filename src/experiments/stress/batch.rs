@@ -139,7 +139,7 @@ pub fn write_failures(
     let rank = |r: &EpisodeRecord| ranks.as_ref().and_then(|ranks| ranks.get(r.index).copied()).unwrap_or((0, 1));
     let failing: Vec<_> = failing(maps, &outcome.report).collect();
     let records: Vec<&EpisodeRecord> = failing.iter().map(|(_, r)| *r).collect();
-    let mut jobs: Vec<(FailureFiles, &EpisodeRecord, &Map, &RunSettings)> = failure_files(dir, &records, &rank)
+    let mut jobs: Vec<FailureJob> = failure_files(dir, &records, &rank)
         .into_iter()
         .zip(&failing)
         .map(|(files, (map, record))| (files, *record, *map, settings))
@@ -159,11 +159,25 @@ pub fn write_failures(
             jobs.push((files, &split.record, &maps[split.position].1, &split.settings));
         }
     }
+    stage_failures(&jobs, preset, outputs)?;
+    Ok(FailuresWritten { failing: failing.len(), split: outcome.split_failures.len() })
+}
+
+/// One failure to write: its files, episode, map and the batch settings it ran under.
+pub type FailureJob<'a> = (FailureFiles, &'a EpisodeRecord, &'a Map, &'a RunSettings);
+
+/// Stages each failure of `jobs` ([`failure_texts`]: shrunk on the current rayon pool) into
+/// `outputs` as new files, never replacing one. `preset` names the preset the config was read
+/// over.
+///
+/// # Errors
+/// The first file that cannot be staged, or a map or config that cannot be written as RON.
+pub fn stage_failures(jobs: &[FailureJob], preset: &str, outputs: &mut Outputs) -> Result<(), OutputError> {
     let texts: Vec<_> = jobs
         .par_iter()
         .map(|(files, record, map, settings)| failure_texts(files, record, map, settings, preset))
         .collect();
-    for (text, (files, ..)) in texts.into_iter().zip(&jobs) {
+    for (text, (files, ..)) in texts.into_iter().zip(jobs) {
         let written = text
             .map_err(|e| OutputError::Io { path: files.map.display().to_string(), error: std::io::Error::other(e) })?;
         for (path, contents) in written {
@@ -171,7 +185,7 @@ pub fn write_failures(
             outputs.write(slot, contents.as_bytes())?;
         }
     }
-    Ok(FailuresWritten { failing: failing.len(), split: outcome.split_failures.len() })
+    Ok(())
 }
 
 /// The failing episodes of `report` with their maps, in index order (both are: the maps as
@@ -210,14 +224,17 @@ pub fn rerun_failures<'a>(
     max: usize,
 ) -> Vec<FailureRun<'a>> {
     let failing: Vec<_> = failing(maps, report).take(max).collect();
-    failing
-        .par_iter()
-        .map(|&(map, record)| {
-            let settings = settings_of(record, settings);
-            let mut steps = Vec::new();
-            let result = run_map(map, &settings, |r| steps.push(*r));
-            let planned = planned_line(map, &settings.config);
-            FailureRun { record: record.clone(), map, settings, result, steps, planned }
-        })
-        .collect()
+    failing.par_iter().map(|&(map, record)| FailureRun::of(map, record, settings)).collect()
+}
+
+impl<'a> FailureRun<'a> {
+    /// The episode of `record` on `map` run again under `batch` with the record's noise seed
+    /// ([`settings_of`]: the same run), its steps kept.
+    pub fn of(map: &'a Map, record: &EpisodeRecord, batch: &RunSettings) -> Self {
+        let settings = settings_of(record, batch);
+        let mut steps = Vec::new();
+        let result = run_map(map, &settings, |r| steps.push(*r));
+        let planned = planned_line(map, &settings.config);
+        FailureRun { record: record.clone(), map, settings, result, steps, planned }
+    }
 }

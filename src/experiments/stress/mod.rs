@@ -9,7 +9,8 @@ pub mod slurm;
 mod summary;
 
 pub use batch::{
-    BatchOutcome, BatchPlan, FailureRun, FailuresWritten, SplitFailure, rerun_failures, run_stress, write_failures,
+    BatchOutcome, BatchPlan, FailureJob, FailureRun, FailuresWritten, SplitFailure, rerun_failures, run_stress,
+    stage_failures, write_failures,
 };
 pub use merge::MergeError;
 pub use shard::{Shard, ShardError};
